@@ -98,6 +98,8 @@ fn coulomb_limit_and_rolling_torque() {
     assert_rows("hertz-mindlin", "stiffness", 1);
     assert_rows("jkr-mindlin", "stiffness", 1);
     assert_rows("hertz-rolling", "torque", 1);
+    assert_rows("dry_jkr", "twisting", 1);
+    assert_rows("dry_jkr_formation", "twisting", 1);
     assert_rows("hertz-mindlin", "cyclic", 2);
     assert_rows("jkr-mindlin", "cyclic", 2);
 }

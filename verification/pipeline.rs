@@ -49,6 +49,27 @@ fn impact(agg: &AgglomerateFile, velocity: f64, cap: f64) -> Summary {
     out.analysis.summary
 }
 
+/// 300 particles of seed 1 kept a steady 5.7 mm/s for 4 ms of each stage while twisting
+/// about single bonds was free (the thesis's rolling torque); with the formation law's
+/// twisting torque both stages reach rest.
+#[test]
+fn formation_with_dangling_branches_reaches_rest() {
+    let s = FormationSettings {
+        particles: 300,
+        seed: 1,
+        max_stage_time: 4e-3,
+        ..FormationSettings::default()
+    };
+    let a = form(&s, |_, _, _| {}).expect("formation runs");
+    for s in &a.stages {
+        assert!(
+            s.at_rest,
+            "{}: not at rest after {:e} s",
+            s.name, s.duration
+        );
+    }
+}
+
 #[test]
 fn formation_reaches_rest_and_is_characterised() {
     let a = dry();
@@ -227,8 +248,11 @@ fn dry_and_wet_impacts_make_physical_sense() {
     assert!(dry_runs[0].fragmented_percent <= 1.0, "{:?}", dry_runs[0]);
     assert!(dry_runs[1].fragmented_particles > dry_runs[0].fragmented_particles);
     assert!(dry_runs[2].fragmented_particles > dry_runs[1].fragmented_particles);
-    assert!(dry_runs[1].capture_ratio > dry_runs[0].capture_ratio);
-    assert!(dry_runs[2].capture_ratio > dry_runs[1].capture_ratio);
+    // Capture rises with speed; between neighbouring speeds it may also stay level (150
+    // particles: one footprint of 52 on the wall at both 1.5 and 3 m/s, seed 3), not fall.
+    assert!(dry_runs[1].capture_ratio >= dry_runs[0].capture_ratio);
+    assert!(dry_runs[2].capture_ratio >= dry_runs[1].capture_ratio);
+    assert!(dry_runs[2].capture_ratio > dry_runs[0].capture_ratio);
 
     let wet_fast = impact(wet_one(), 3.0, 12.0);
     eprintln!(

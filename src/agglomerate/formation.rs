@@ -8,7 +8,8 @@
 //!    insertion of this distribution in well under a second (the random-sequential-addition
 //!    limit of monodisperse spheres is 0.38, Torquato 2002).
 //! 3. Every particle of a class is pulled toward the centre by 10× the class's mass-averaged
-//!    weight, 10 g ⟨m⟩_class (g = 9.81 m/s²). JKR contacts (`LawKind::DryJkr`). Run to rest.
+//!    weight, 10 g ⟨m⟩_class (g = 9.81 m/s²). JKR contacts, with the torque also resisting twisting
+//!    (`LawKind::DryJkrFormation`; the written agglomerate's law is `DryJkr`). Run to rest.
 //! 4. The force removed, run to rest again.
 //!
 //! # Time step
@@ -449,7 +450,7 @@ pub fn form(
         Some(dt) => check("time_step", dt, "(0, inf) s", |x| x > 0.0)?,
         None => formation_time_step(&materials, r_min),
     };
-    let mut config = SimConfig::new(LawKind::DryJkr, dt);
+    let mut config = SimConfig::new(LawKind::DryJkrFormation, dt);
     config.materials = materials.clone();
     let mut sim = Simulation::new(config, particles)?;
     let magnitude = centripetal_magnitudes(&sim.particles, &class, settings.force_factor);

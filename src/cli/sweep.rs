@@ -276,7 +276,10 @@ mod tests {
 
     #[test]
     fn empty_printed_parenthesis_is_omitted() {
-        assert_eq!(with_parenthesis("1541".into(), "38.5".into(), " %"), "1541 (38.5 %)");
+        assert_eq!(
+            with_parenthesis("1541".into(), "38.5".into(), " %"),
+            "1541 (38.5 %)"
+        );
         assert_eq!(with_parenthesis("1".into(), String::new(), " %"), "1");
     }
 

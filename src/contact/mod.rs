@@ -19,7 +19,7 @@ pub mod tangential;
 
 pub use liquid::{ExactBridge, NaseViscous, NoBridge, NoViscous, PendularBridge};
 pub use normal::{Hertz, Jkr, JkrGeometry};
-pub use tangential::{ConstantTorque, Mindlin, NoFriction, NoRolling};
+pub use tangential::{ConstantTorque, ConstantTorqueTwisting, Mindlin, NoFriction, NoRolling};
 
 use crate::material::{Liquid, PairMaterial};
 use crate::state::Vec3;
@@ -311,6 +311,8 @@ pub type HertzFrictionlessLaw = Law<Hertz, NoFriction, NoRolling, NoBridge, NoVi
 pub type HertzLaw = Law<Hertz, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 /// Dry adhesive JKR with Mindlin friction and rolling resistance (the thesis's dry agglomerate).
 pub type DryJkrLaw = Law<Jkr, Mindlin, ConstantTorque, NoBridge, NoViscous>;
+/// [`DryJkrLaw`] whose torque also resists twisting, for forming agglomerates to rest.
+pub type DryJkrFormationLaw = Law<Jkr, Mindlin, ConstantTorqueTwisting, NoBridge, NoViscous>;
 /// JKR normal alone (load/unload and sticking checks).
 pub type JkrFrictionlessLaw = Law<Jkr, NoFriction, NoRolling, NoBridge, NoViscous>;
 /// Hertz–Mindlin, rolling, pendular bridges and Nase lubrication (the thesis's wet agglomerate).
@@ -332,13 +334,17 @@ pub enum LawKind {
     WetHertzBridgeStatic,
     /// Hertz–Mindlin + exact (Young–Laplace table) bridge + Nase viscous force.
     WetHertzExactBridge,
+    /// [`LawKind::DryJkr`] with the torque also resisting twisting (formation only). Last:
+    /// checkpoints store a law by its position in this list.
+    DryJkrFormation,
 }
 
 impl LawKind {
-    pub const ALL: [LawKind; 7] = [
+    pub const ALL: [LawKind; 8] = [
         LawKind::HertzFrictionless,
         LawKind::Hertz,
         LawKind::DryJkr,
+        LawKind::DryJkrFormation,
         LawKind::JkrFrictionless,
         LawKind::WetHertzBridge,
         LawKind::WetHertzBridgeStatic,
@@ -350,6 +356,7 @@ impl LawKind {
             LawKind::HertzFrictionless => "hertz_frictionless",
             LawKind::Hertz => "hertz",
             LawKind::DryJkr => "dry_jkr",
+            LawKind::DryJkrFormation => "dry_jkr_formation",
             LawKind::JkrFrictionless => "jkr_frictionless",
             LawKind::WetHertzBridge => "wet_hertz_bridge",
             LawKind::WetHertzBridgeStatic => "wet_hertz_bridge_static",
@@ -359,7 +366,10 @@ impl LawKind {
 
     /// Whether contacts of this law are adhesive bonds (JKR).
     pub fn adhesive(self) -> bool {
-        matches!(self, LawKind::DryJkr | LawKind::JkrFrictionless)
+        matches!(
+            self,
+            LawKind::DryJkr | LawKind::DryJkrFormation | LawKind::JkrFrictionless
+        )
     }
 
     /// Whether this law forms liquid bridges.
@@ -387,6 +397,7 @@ pub fn dispatch<V: LawVisitor>(kind: LawKind, visitor: V) -> V::Output {
         LawKind::HertzFrictionless => visitor.visit(&HertzFrictionlessLaw::default()),
         LawKind::Hertz => visitor.visit(&HertzLaw::default()),
         LawKind::DryJkr => visitor.visit(&DryJkrLaw::default()),
+        LawKind::DryJkrFormation => visitor.visit(&DryJkrFormationLaw::default()),
         LawKind::JkrFrictionless => visitor.visit(&JkrFrictionlessLaw::default()),
         LawKind::WetHertzBridge => visitor.visit(&WetHertzBridgeLaw::default()),
         LawKind::WetHertzBridgeStatic => visitor.visit(&WetHertzBridgeStaticLaw::default()),

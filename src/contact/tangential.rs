@@ -100,3 +100,24 @@ impl RollingModel for ConstantTorque {
         -p.rolling_friction * k.reduced_radius * n.limit_force * rolling / rate
     }
 }
+
+/// [`ConstantTorque`] acting on the whole relative rotation, twisting included:
+/// M = −μ_r R* F_lim ω̂ with ω = ω_i − ω_j. For agglomerate formation only
+/// ([`crate::contact::LawKind::DryJkrFormation`]). Neither a point contact's tangential force
+/// nor the rolling torque resists a twist about the contact normal, so a branch hanging on one
+/// bond can spin about it for ever (found in capdem's formation runs: a steady internal speed
+/// of 5.7 mm/s, 300 particles, after 4 ms). Formation aims at a static packing, which this
+/// torque lets it reach; impacts use [`ConstantTorque`], the thesis's model.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ConstantTorqueTwisting;
+
+impl RollingModel for ConstantTorqueTwisting {
+    fn rolling(&self, k: &Kinematics, p: &PairMaterial, n: &NormalState) -> Vec3 {
+        let w = k.relative_angular_velocity;
+        let rate = w.norm();
+        if rate <= f64::MIN_POSITIVE {
+            return Vec3::zeros();
+        }
+        -p.rolling_friction * k.reduced_radius * n.limit_force * w / rate
+    }
+}

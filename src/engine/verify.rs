@@ -852,7 +852,7 @@ fn coulomb(rows: &mut Vec<Row>) {
     // Rolling: a particle rolling without slip on the wall feels −μ_r R* F_n ω̂.
     let m = materials_with(Some(1.0), None);
     let pm = *crate::material::PairTable::new(&m).particle_wall(0);
-    let mut sim = on_wall(LawKind::Hertz, m, radius, 0.0, 0.0, 1e-10);
+    let mut sim = on_wall(LawKind::Hertz, m.clone(), radius, 0.0, 0.0, 1e-10);
     let overlap = 30e-9;
     place(&mut sim, overlap);
     let w = 100.0;
@@ -870,6 +870,37 @@ fn coulomb(rows: &mut Vec<Row>) {
         "",
         "round-off (no slip: v_t = 0, no Mindlin torque)",
     ));
+    // Twisting about the contact normal: free with the thesis's torque (dry_jkr), resisted by
+    // the same magnitude μ_r R* F_lim with the formation law's (dry_jkr_formation). Reference:
+    // dry_jkr's torque on the same contact rolling without slip.
+    let torque_of = &|law: LawKind, spin: Vec3, slide: Vec3| {
+        let mut sim = on_wall(law, m.clone(), radius, 0.0, 0.0, 1e-10);
+        place(&mut sim, overlap);
+        sim.particles.angular_velocity[0] = spin;
+        sim.particles.velocity[0] = slide;
+        sim.evaluate_forces(true);
+        sim.particles.torque[0].norm()
+    };
+    let rolling = torque_of(
+        LawKind::DryJkr,
+        Vec3::new(0.0, w, 0.0),
+        Vec3::new(w * lever, 0.0, 0.0),
+    );
+    let twist = Vec3::new(0.0, 0.0, w);
+    for (law, expected, what) in [
+        (LawKind::DryJkr, 0.0, "free"),
+        (LawKind::DryJkrFormation, 1.0, "resisted"),
+    ] {
+        rows.push(row(
+            law.name(),
+            &format!("twisting about the normal {what}: |M| / M_rolling(dry_jkr)"),
+            torque_of(law, twist, Vec3::zeros()) / rolling,
+            expected,
+            1e-9,
+            "",
+            "round-off (a twist moves no contact point: no Mindlin torque)",
+        ));
+    }
 }
 
 /// Liquid content of the bridge checks (1 %, the thesis's wettest case).
