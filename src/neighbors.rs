@@ -24,15 +24,28 @@ pub struct NeighborList {
 
 impl NeighborList {
     /// Whether any particle moved more than skin/2 since the last build, or the range grew.
+    /// Displacements are measured from their mean u: a common translation changes no pair's
+    /// distance, and |d_i − d_j| ≤ |d_i − u| + |d_j − u| < skin for every pair, so no pair
+    /// is missed while every |d_i − u| ≤ skin/2 (an agglomerate flying at the wall would
+    /// otherwise rebuild every skin/(2 V dt) steps).
     pub fn needs_rebuild(&self, positions: &[Vec3], range: f64) -> bool {
-        if self.reference.len() != positions.len() || range > self.range {
+        if self.reference.len() != positions.len() || range > self.range || positions.is_empty() {
             return true;
         }
+        if !positions.iter().all(|x| x.iter().all(|c| c.is_finite())) {
+            return true;
+        }
+        let mean: Vec3 = positions
+            .iter()
+            .zip(&self.reference)
+            .map(|(x, x0)| x - x0)
+            .sum::<Vec3>()
+            / positions.len() as f64;
         let limit = 0.25 * self.skin * self.skin;
         positions
             .iter()
             .zip(&self.reference)
-            .any(|(x, x0)| (x - x0).norm_squared() > limit || !x.iter().all(|c| c.is_finite()))
+            .any(|(x, x0)| (x - x0 - mean).norm_squared() > limit)
     }
 
     /// Rebuilds the list with a cell list of edge ≥ 2 r_max + range + skin.
@@ -165,5 +178,25 @@ mod tests {
         let mut moved = positions.clone();
         moved[7].x += 0.6 * skin;
         assert!(list.needs_rebuild(&moved, range));
+        // A common translation, however long, needs no rebuild; a relative one does once
+        // a particle is skin/2 from the mean displacement.
+        let shift = Vec3::new(30.0, -20.0, 10.0) * skin;
+        let mut flown: Vec<Vec3> = positions.iter().map(|x| x + shift).collect();
+        assert!(!list.needs_rebuild(&flown, range));
+        flown[3].y += 0.45 * skin;
+        flown[9].y -= 0.45 * skin;
+        assert!(!list.needs_rebuild(&flown, range));
+        flown[9].y -= 0.1 * skin;
+        assert!(list.needs_rebuild(&flown, range));
+        // While no rebuild is due, every pair within range is listed (here after the
+        // translation plus two opposite moves of 0.45 skin: pairs 0.9 skin closer).
+        flown[9].y += 0.1 * skin;
+        for i in 0..n {
+            for j in i + 1..n {
+                if (flown[j] - flown[i]).norm() - radii[i] - radii[j] < range {
+                    assert!(list.pairs.binary_search(&(i as u32, j as u32)).is_ok());
+                }
+            }
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! `capdem sweep plan|run|collect`: the regime-map sweep, resumable and shardable
 //! (see [`crate::sweep`]).
 
-use crate::error::InputError;
+use crate::error::{InputError, check};
 use crate::io::atomic::write_atomic;
 use crate::sweep::{
     self, CollectedRun, SweepPlan, THESIS_LIQUID_CONTENTS, THESIS_VELOCITIES, parse_shard,
@@ -39,6 +39,12 @@ pub enum Action {
         /// Overrides the preset's seeds (comma separated).
         #[arg(long, value_delimiter = ',')]
         seeds: Option<Vec<u64>>,
+        /// Overrides the preset's liquid contents (volume fractions, comma separated; 0 = dry).
+        #[arg(long, value_delimiter = ',')]
+        liquid_contents: Option<Vec<f64>>,
+        /// Overrides the preset's impact velocities [m/s] (comma separated).
+        #[arg(long, value_delimiter = ',')]
+        velocities: Option<Vec<f64>>,
     },
     /// Runs the undone cases of one shard (K/N, 1-based; default all of them).
     Run {
@@ -70,24 +76,46 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             preset,
             particles,
             seeds,
+            liquid_contents,
+            velocities,
         } => {
             let mut plan = preset_plan(preset);
-            if particles.is_some() || seeds.is_some() {
+            let overridden = particles.is_some()
+                || seeds.is_some()
+                || liquid_contents.is_some()
+                || velocities.is_some();
+            if overridden {
                 let n = particles.unwrap_or(plan.particles);
                 if n < 10 {
                     return Err(
                         InputError::out_of_range("--particles", n as f64, "[10, inf)").into(),
                     );
                 }
-                let mut liquids: Vec<f64> = plan.cases.iter().map(|c| c.liquid_content).collect();
-                liquids.dedup();
-                let mut velocities: Vec<f64> = plan.cases.iter().map(|c| c.velocity).collect();
-                velocities.sort_by(f64::total_cmp);
-                velocities.dedup();
+                for &l in liquid_contents.iter().flatten() {
+                    check("--liquid-contents", l, "[0, 0.5]", |l| {
+                        (0.0..=0.5).contains(&l)
+                    })?;
+                }
+                for &v in velocities.iter().flatten() {
+                    check("--velocities", v, "[0.001, 100] m/s", |v| {
+                        (1e-3..=100.0).contains(&v)
+                    })?;
+                }
+                let mut old_liquids: Vec<f64> =
+                    plan.cases.iter().map(|c| c.liquid_content).collect();
+                old_liquids.dedup();
+                let mut old_velocities: Vec<f64> = plan.cases.iter().map(|c| c.velocity).collect();
+                old_velocities.sort_by(f64::total_cmp);
+                old_velocities.dedup();
                 let mut old_seeds: Vec<u64> = plan.cases.iter().map(|c| c.seed).collect();
                 old_seeds.sort();
                 old_seeds.dedup();
-                plan = SweepPlan::grid(n, &liquids, &velocities, &seeds.unwrap_or(old_seeds));
+                plan = SweepPlan::grid(
+                    n,
+                    &liquid_contents.unwrap_or(old_liquids),
+                    &velocities.unwrap_or(old_velocities),
+                    &seeds.unwrap_or(old_seeds),
+                );
             }
             plan.save(&output)?;
             println!(

@@ -110,30 +110,51 @@ impl JkrGeometry {
         (self.adhesion_coefficient() * self.reduced_radius / 4.0).powf(2.0 / 3.0)
     }
 
+    /// x_c = √a_c = (c R*/4)^{1/3} and δ_c = δ(a_c) = x_c⁴/R* − c x_c, from one cube root
+    /// (the hot path's form of [`Self::critical_radius`] and [`Self::critical_overlap`]).
+    fn critical_root_and_overlap(&self, c: f64) -> (f64, f64) {
+        let xc = (c * self.reduced_radius / 4.0).cbrt();
+        (xc, xc.powi(4) / self.reduced_radius - c * xc)
+    }
+
     /// Stable-branch contact radius of overlap δ ≥ δ_c: solves x⁴/R* − c x − δ = 0 for
     /// x = √a ≥ √a_c by Newton from the right (the function is convex and increasing
     /// there, so the iteration decreases monotonically); `guess` is a warm start [m].
     pub fn contact_radius(&self, overlap: f64, guess: f64) -> f64 {
-        let r = self.reduced_radius;
         let c = self.adhesion_coefficient();
-        let xc = self.critical_radius().sqrt();
+        self.contact_radius_from(overlap, guess, c, None)
+    }
+
+    /// [`Self::contact_radius`] with c given, and x_c when the caller has it. In compression
+    /// (δ ≥ 0) with a warm start on the stable branch x_c is not needed (the root lies above
+    /// (cR*)^{1/3} > x_c, and slope > 0 ⟺ x > x_c), which saves a cube root per contact.
+    fn contact_radius_from(&self, overlap: f64, guess: f64, c: f64, xc: Option<f64>) -> f64 {
+        let r = self.reduced_radius;
+        let critical = || xc.unwrap_or_else(|| self.critical_root_and_overlap(c).0);
         let g = |x: f64| x.powi(4) / r - c * x - overlap;
         // g is convex and increasing for x > x_c, so a Newton step from any x > x_c lands
         // right of the root, and from there the iteration decreases monotonically.
-        let mut x = guess.max(0.0).sqrt().max(xc * (1.0 + 1e-6));
+        let mut x = guess.max(0.0).sqrt();
         if x == 0.0 {
-            // W = 0 (Hertz): the root is (R*δ)^{1/4}.
-            return (r * overlap.max(0.0)).sqrt();
+            x = critical() * (1.0 + 1e-6);
+            if x == 0.0 {
+                // W = 0 (Hertz): the root is (R*δ)^{1/4}.
+                return (r * overlap.max(0.0)).sqrt();
+            }
         }
+        // In tension the root can come within round-off of x_c: keep the iteration above it.
+        let floor = if overlap < 0.0 { critical() } else { 0.0 };
         for _ in 0..200 {
             let slope = 4.0 * x.powi(3) / r - c;
             if slope <= 0.0 {
-                x = xc * (1.0 + 1e-6);
+                x = critical() * (1.0 + 1e-6);
                 continue;
             }
             let step = g(x) / slope;
-            let next = (x - step).max(xc);
-            if (x - next).abs() <= 1e-15 * x {
+            let next = (x - step).max(floor);
+            // Quadratic convergence: after a step of 1e-9 x the error is ≈ (g''/2g′)·step²,
+            // ≤ 1e-17 x unless x is within 10 % of x_c, i.e. round-off; no confirming step.
+            if (x - next).abs() <= 1e-9 * x {
                 x = next;
                 break;
             }
@@ -169,12 +190,19 @@ impl NormalModel for Jkr {
             }
             history.attached = true;
         }
-        if k.overlap < jkr.critical_overlap() {
-            history.attached = false;
-            history.contact_radius = 0.0;
-            return None;
+        let c = jkr.adhesion_coefficient();
+        // δ_c < 0: only a contact in tension can break (and needs x_c).
+        let mut xc = None;
+        if k.overlap < 0.0 {
+            let (x, critical_overlap) = jkr.critical_root_and_overlap(c);
+            if k.overlap < critical_overlap {
+                history.attached = false;
+                history.contact_radius = 0.0;
+                return None;
+            }
+            xc = Some(x);
         }
-        let a = jkr.contact_radius(k.overlap, history.contact_radius);
+        let a = jkr.contact_radius_from(k.overlap, history.contact_radius, c, xc);
         history.contact_radius = a;
         let elastic = jkr.force(a);
         let stiffness = 2.0 * p.e_star * a;
@@ -220,6 +248,9 @@ mod tests {
         let ac = j.critical_radius();
         assert_relative_eq!(ac, a0 / 6f64.powf(2.0 / 3.0), max_relative = 1e-12);
         assert_relative_eq!(j.overlap(ac), j.critical_overlap(), max_relative = 1e-12);
+        let (xc, dc) = j.critical_root_and_overlap(j.adhesion_coefficient());
+        assert_relative_eq!(xc * xc, ac, max_relative = 1e-12);
+        assert_relative_eq!(dc, j.critical_overlap(), max_relative = 1e-12);
         assert_relative_eq!(
             j.force(ac),
             -5.0 / 9.0 * j.pull_off_force(),
