@@ -409,3 +409,31 @@ pub fn dispatch<V: LawVisitor>(kind: LawKind, visitor: V) -> V::Output {
 pub fn restitution_damping(beta: f64, stiffness: f64, reduced_mass: f64) -> f64 {
     -2.0 * (5.0f64 / 6.0).sqrt() * beta * (stiffness * reduced_mass).sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::LawKind;
+
+    /// Checkpoints (bincode, `crate::io::checkpoint`) store a law by its position in the
+    /// enum: a reordering would make old files decode as another law (a wet file written while
+    /// `DryJkrFormation` sat fourth read back as the law without the viscous force). New laws go
+    /// last; this pins every position.
+    #[test]
+    fn checkpointed_law_indices_never_change() {
+        let pinned = [
+            (LawKind::HertzFrictionless, 0u8),
+            (LawKind::Hertz, 1),
+            (LawKind::DryJkr, 2),
+            (LawKind::JkrFrictionless, 3),
+            (LawKind::WetHertzBridge, 4),
+            (LawKind::WetHertzBridgeStatic, 5),
+            (LawKind::WetHertzExactBridge, 6),
+            (LawKind::DryJkrFormation, 7),
+        ];
+        assert_eq!(pinned.len(), LawKind::ALL.len());
+        for (law, index) in pinned {
+            let bytes = bincode::serde::encode_to_vec(law, bincode::config::standard()).unwrap();
+            assert_eq!(bytes, vec![index], "{law:?}");
+        }
+    }
+}
