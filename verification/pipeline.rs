@@ -317,3 +317,34 @@ fn analyse_accepts_checkpoints() {
     assert_eq!(s.capture_ratio, 0.0);
     assert_eq!(s.fragmented_particles, 0);
 }
+
+/// Every agglomerate file committed under paper/ loads with this capdem and has its version
+/// (a layout change without regenerating them would leave files nobody can read).
+#[test]
+fn committed_agglomerates_load() {
+    fn walk(dir: &std::path::Path, found: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(&path, found);
+            } else if matches!(
+                path.extension().and_then(|e| e.to_str()),
+                Some("ck") | Some("agg")
+            ) {
+                found.push(path);
+            }
+        }
+    }
+    let mut found = Vec::new();
+    walk(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("paper"),
+        &mut found,
+    );
+    assert!(found.len() >= 3, "{found:?}");
+    for path in found {
+        let agg: AgglomerateFile = checkpoint::load(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        agg.check_version().unwrap();
+        assert!(!agg.state.particles.is_empty(), "{}", path.display());
+    }
+}
