@@ -104,6 +104,10 @@ fn main() {
             ViscousIntegration::ImplicitGlobal,
             vec![1e-9, 2e-9, 5e-9, 1.344e-8, 2e-8, 4e-8],
         ),
+        (
+            ViscousIntegration::ImplicitGlobalIterative,
+            vec![1e-9, 2e-9, 5e-9, 1.344e-8, 2e-8, 4e-8],
+        ),
     ];
     let e0 = reference.energy[0];
     let mut csv = String::from(

@@ -90,6 +90,7 @@ fn implicit_treatments_are_stable_at_ten_and_twenty_times_the_explicit_limit() {
         for integration in [
             ViscousIntegration::ExponentialPerContact,
             ViscousIntegration::ImplicitGlobal,
+            ViscousIntegration::ImplicitGlobalIterative,
         ] {
             if let Err(e) = stable(integration, dt, 4e-6) {
                 panic!("{integration:?} at {factor}× the explicit limit: {e}");
@@ -123,6 +124,7 @@ fn each_treatment_converges_to_the_explicit_solution() {
     for integration in [
         ViscousIntegration::ExponentialPerContact,
         ViscousIntegration::ImplicitGlobal,
+        ViscousIntegration::ImplicitGlobalIterative,
     ] {
         let e = errors(integration, &dts);
         eprintln!("{integration:?}: {e:?}");

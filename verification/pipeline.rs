@@ -8,6 +8,7 @@ use capdem::agglomerate::characterise::characterise;
 use capdem::agglomerate::formation::{AgglomerateFile, FormationSettings, form};
 use capdem::agglomerate::wet::{WetSettings, wet};
 use capdem::analysis::{BondKind, BondModel, Summary};
+use capdem::engine::ViscousIntegration;
 use capdem::impact::pair_bonds_of_state;
 use capdem::impact::run::{Impact, ImpactCheckpoint, default_stopping};
 use capdem::io::checkpoint::{self, CheckpointError};
@@ -169,19 +170,20 @@ fn characterisation_of_a_simple_cubic_block_by_hand() {
     assert!((delta - 0.5 * mass * 4.0 / e).abs() < 1e-12 * delta);
 }
 
-#[test]
-fn checkpoint_round_trip_and_resume_are_bit_identical() {
-    let agg = dry();
-    let mut straight = Impact::new(agg, 2.0, None, None, 1e-6).unwrap();
+/// Runs 30 samples straight and 12 + checkpoint + resume to 30; asserts the same bits.
+fn assert_resume_is_bit_identical(agg: &AgglomerateFile, integration: ViscousIntegration) {
+    let start = || Impact::with_integration(agg, 2.0, None, None, 1e-6, integration).unwrap();
+    let mut straight = start();
     straight.run(None, Some(30), |_| {}).unwrap();
 
-    let mut first = Impact::new(agg, 2.0, None, None, 1e-6).unwrap();
+    let mut first = start();
     first.run(None, Some(12), |_| {}).unwrap();
-    let path = tmp("impact.ck");
+    let path = tmp(&format!("impact_{}.ck", integration.name()));
     first.save_checkpoint(&path).unwrap();
     let back: ImpactCheckpoint = checkpoint::load(&path).unwrap();
     assert_eq!(back, first.ck, "round trip");
     let mut resumed = Impact::resume(back).unwrap();
+    assert_eq!(resumed.sim.viscous_integration(), integration);
     resumed.run(None, Some(30), |_| {}).unwrap();
     assert_eq!(resumed.sim.state(), straight.sim.state());
     assert_eq!(resumed.ck.rows, straight.ck.rows);
@@ -196,6 +198,13 @@ fn checkpoint_round_trip_and_resume_are_bit_identical() {
             .collect()
     };
     assert_eq!(bits(&resumed), bits(&straight));
+}
+
+#[test]
+fn checkpoint_round_trip_and_resume_are_bit_identical() {
+    assert_resume_is_bit_identical(dry(), ViscousIntegration::Explicit);
+    // The viscous treatment travels in the checkpoint's settings.
+    assert_resume_is_bit_identical(wet_one(), ViscousIntegration::ImplicitGlobalIterative);
 
     // The agglomerate file too.
     let apath = tmp("agg.ck");
@@ -342,8 +351,8 @@ fn committed_agglomerates_load() {
     );
     assert!(found.len() >= 3, "{found:?}");
     for path in found {
-        let agg: AgglomerateFile = checkpoint::load(&path)
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let agg: AgglomerateFile =
+            checkpoint::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         agg.check_version().unwrap();
         assert!(!agg.state.particles.is_empty(), "{}", path.display());
     }

@@ -6,6 +6,7 @@
 //! `--resume` continues bit-identically.
 
 use crate::agglomerate::formation::AgglomerateFile;
+use crate::engine::ViscousIntegration;
 use crate::impact::run::{Impact, ImpactCheckpoint, SERIES_FILE, checkpoint_path};
 use crate::impact::stopping::Verdict;
 use crate::io::atomic::write_atomic;
@@ -29,6 +30,12 @@ pub struct Args {
     /// engine's stability estimate (the viscous bridge term limits it).
     #[arg(long, allow_hyphen_values = true)]
     pub time_step: Option<f64>,
+    /// Time integration of the viscous lubrication damping (wet): explicit,
+    /// exponential_per_contact, implicit_global (sparse Cholesky) or
+    /// implicit_global_iterative (conjugate gradients). The implicit ones lift the viscous
+    /// limit on the default time step.
+    #[arg(long, default_value = "explicit", value_parser = parse_integration)]
+    pub viscous_integration: ViscousIntegration,
     /// Initial gap between wall and agglomerate [m].
     #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub gap: f64,
@@ -47,6 +54,11 @@ pub struct Args {
     /// Stop after this many samples in total, leaving a checkpoint (for tests and scripts).
     #[arg(long)]
     pub stop_after_samples: Option<u64>,
+}
+
+/// clap parser for `--viscous-integration`.
+pub fn parse_integration(name: &str) -> Result<ViscousIntegration, String> {
+    ViscousIntegration::from_name(name).map_err(|e| e.to_string())
 }
 
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
@@ -71,7 +83,14 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 field: "--velocity".into(),
                 message: "missing; give the impact speed in m/s, (0, 100)".into(),
             })?;
-        let mut imp = Impact::new(&agg, velocity, args.time_step, None, args.gap)?;
+        let mut imp = Impact::with_integration(
+            &agg,
+            velocity,
+            args.time_step,
+            None,
+            args.gap,
+            args.viscous_integration,
+        )?;
         if let Some(t) = args.max_time {
             crate::error::check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
             imp.ck.settings.stopping.max_time = t;

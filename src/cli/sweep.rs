@@ -45,6 +45,9 @@ pub enum Action {
         /// Overrides the preset's impact velocities [m/s] (comma separated).
         #[arg(long, value_delimiter = ',')]
         velocities: Option<Vec<f64>>,
+        /// Viscous damping integration of the wet impacts (see `capdem impact --help`).
+        #[arg(long, default_value = "explicit", value_parser = crate::cli::impact::parse_integration)]
+        viscous_integration: crate::engine::ViscousIntegration,
     },
     /// Runs the undone cases of one shard (K/N, 1-based; default all of them).
     Run {
@@ -78,6 +81,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             seeds,
             liquid_contents,
             velocities,
+            viscous_integration,
         } => {
             let mut plan = preset_plan(preset);
             let overridden = particles.is_some()
@@ -117,6 +121,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     &seeds.unwrap_or(old_seeds),
                 );
             }
+            plan.viscous_integration = viscous_integration;
             plan.save(&output)?;
             println!(
                 "{} runs planned in {}",

@@ -408,6 +408,12 @@ impl Simulation {
         self.viscous_integration = integration;
         self.evaluate_forces(false);
     }
+    /// Sets the treatment without evaluating forces: for a state restored from a checkpoint
+    /// whose forces were computed with it (re-evaluating would change the JKR warm starts
+    /// and the half-step forces, and a resumed run would no longer be bit-identical).
+    pub fn restore_viscous_integration(&mut self, integration: ViscousIntegration) {
+        self.viscous_integration = integration;
+    }
     pub fn viscous_integration(&self) -> ViscousIntegration {
         self.viscous_integration
     }
@@ -816,7 +822,7 @@ impl Simulation {
             }
         }
         let exponential = integration == ViscousIntegration::ExponentialPerContact;
-        let implicit_on = integration == ViscousIntegration::ImplicitGlobal;
+        let implicit_on = integration.is_implicit();
         // One thread: the sequential path (the same bits, see the determinism note above).
         let parallel =
             neighbors.pairs.len() >= *parallel_min_pairs && rayon::current_num_threads() > 1;
@@ -960,7 +966,11 @@ impl Simulation {
         if implicit_on && !dampers.is_empty() {
             // A failed factorisation (not SPD: cannot happen for m > 0, c ≥ 0) leaves the
             // explicit forces, which the blow-up check then reports.
-            implicit.apply(force, mass, dampers, step_dt);
+            if integration == ViscousIntegration::ImplicitGlobalIterative {
+                implicit.apply_iterative(force, mass, dampers, step_dt);
+            } else {
+                implicit.apply(force, mass, dampers, step_dt);
+            }
         }
         *contact_stable_dt = min_dt;
     }

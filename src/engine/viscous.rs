@@ -31,6 +31,13 @@
 //!   while the set of lubricated contacts does not change, sequential for thread-count
 //!   independent results). The tangential viscous term (≈ 200× smaller coefficient at
 //!   H_min, explicit limit ≈ 57× the normal one) stays explicit.
+//! - [`ViscousIntegration::ImplicitGlobalIterative`]: the same backward-Euler system solved
+//!   matrix-free by conjugate gradients with a 3×3 block-Jacobi preconditioner (each body's
+//!   m I + dt Σ c n nᵀ), from the explicit update dt F/m, to a relative residual of 10⁻¹⁰.
+//!   The system is SPD; its condition number grows with c dt/m, not with the network's
+//!   fill-in, so at 4000 particles it costs a few dozen contact sweeps a step where the
+//!   Cholesky factorisation costs ~30 explicit steps (paper/performance.md). Loops run in
+//!   a fixed order on one thread: the result is independent of the thread count.
 
 use crate::state::Vec3;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -54,20 +61,47 @@ pub enum ViscousIntegration {
     ExponentialPerContact,
     /// Backward Euler on the global mass-plus-damping system (faer sparse Cholesky).
     ImplicitGlobal,
+    /// The same system by block-Jacobi preconditioned conjugate gradients (matrix-free).
+    /// Last: settings store the variant by position.
+    ImplicitGlobalIterative,
 }
 
 impl ViscousIntegration {
-    pub const ALL: [ViscousIntegration; 3] = [
+    pub const ALL: [ViscousIntegration; 4] = [
         ViscousIntegration::Explicit,
         ViscousIntegration::ExponentialPerContact,
         ViscousIntegration::ImplicitGlobal,
+        ViscousIntegration::ImplicitGlobalIterative,
     ];
     pub fn name(self) -> &'static str {
         match self {
             ViscousIntegration::Explicit => "explicit",
             ViscousIntegration::ExponentialPerContact => "exponential_per_contact",
             ViscousIntegration::ImplicitGlobal => "implicit_global",
+            ViscousIntegration::ImplicitGlobalIterative => "implicit_global_iterative",
         }
+    }
+
+    /// The treatment named `name` (as [`Self::name`] writes it).
+    pub fn from_name(name: &str) -> Result<Self, crate::error::InputError> {
+        Self::ALL
+            .into_iter()
+            .find(|v| v.name() == name)
+            .ok_or_else(|| crate::error::InputError::Malformed {
+                field: "--viscous-integration".into(),
+                message: format!(
+                    "`{name}`; expected one of {}",
+                    Self::ALL.map(|v| v.name()).join(", ")
+                ),
+            })
+    }
+
+    /// Whether the normal dampers go through the global backward-Euler system.
+    pub fn is_implicit(self) -> bool {
+        matches!(
+            self,
+            ViscousIntegration::ImplicitGlobal | ViscousIntegration::ImplicitGlobalIterative
+        )
     }
 }
 
@@ -108,6 +142,8 @@ pub(crate) struct ImplicitSolver {
     /// Factorisations so far (symbolic, numeric), for tests and reports.
     pub symbolic_builds: u64,
     pub solves: u64,
+    /// Conjugate-gradient iterations so far (iterative solve).
+    pub iterations: u64,
 }
 
 impl ImplicitSolver {
@@ -117,18 +153,7 @@ impl ImplicitSolver {
         if dampers.is_empty() || dt <= 0.0 {
             return true;
         }
-        let n = force.len();
-        self.local.clear();
-        self.local.resize(n, u32::MAX);
-        self.members.clear();
-        for d in dampers {
-            for p in std::iter::once(d.i).chain(d.j) {
-                if self.local[p as usize] == u32::MAX {
-                    self.local[p as usize] = self.members.len() as u32;
-                    self.members.push(p);
-                }
-            }
-        }
+        self.index_members(force.len(), dampers);
         let dim = 3 * self.members.len();
         // Lower triangle (row ≥ col) of M + dt C, as (row, col) entries and values.
         self.entries.clear();
@@ -238,7 +263,138 @@ impl ImplicitSolver {
         }
         true
     }
+
+    /// Numbers the particles touched by a damper, in first-touch order.
+    fn index_members(&mut self, n: usize, dampers: &[Damper]) {
+        self.local.clear();
+        self.local.resize(n, u32::MAX);
+        self.members.clear();
+        for d in dampers {
+            for p in std::iter::once(d.i).chain(d.j) {
+                if self.local[p as usize] == u32::MAX {
+                    self.local[p as usize] = self.members.len() as u32;
+                    self.members.push(p);
+                }
+            }
+        }
+    }
+
+    /// y = (M + dt C) x over the members (x, y by local index).
+    fn multiply(&self, mass: &[f64], dampers: &[Damper], dt: f64, x: &[Vec3], y: &mut [Vec3]) {
+        for (l, &p) in self.members.iter().enumerate() {
+            y[l] = mass[p as usize] * x[l];
+        }
+        for d in dampers {
+            let li = self.local[d.i as usize] as usize;
+            let lj = d.j.map(|j| self.local[j as usize] as usize);
+            let relative = match lj {
+                Some(lj) => x[li] - x[lj],
+                None => x[li],
+            };
+            let push = dt * d.c * d.normal.dot(&relative) * d.normal;
+            y[li] += push;
+            if let Some(lj) = lj {
+                y[lj] -= push;
+            }
+        }
+    }
+
+    /// As [`Self::apply`], solved by block-Jacobi preconditioned conjugate gradients to
+    /// ‖r‖ ≤ 10⁻¹⁰ ‖dt F‖. Returns false (forces untouched) without convergence in
+    /// [`CG_MAX_ITERATIONS`] or on a non-SPD block.
+    pub fn apply_iterative(
+        &mut self,
+        force: &mut [Vec3],
+        mass: &[f64],
+        dampers: &[Damper],
+        dt: f64,
+    ) -> bool {
+        if dampers.is_empty() || dt <= 0.0 {
+            return true;
+        }
+        self.index_members(force.len(), dampers);
+        let n = self.members.len();
+        // Block-Jacobi preconditioner: the inverse of each body's 3×3 diagonal block.
+        let mut blocks: Vec<nalgebra::Matrix3<f64>> = self
+            .members
+            .iter()
+            .map(|&p| nalgebra::Matrix3::identity() * mass[p as usize])
+            .collect();
+        for d in dampers {
+            let nn = dt * d.c * d.normal * d.normal.transpose();
+            blocks[self.local[d.i as usize] as usize] += nn;
+            if let Some(j) = d.j {
+                blocks[self.local[j as usize] as usize] += nn;
+            }
+        }
+        let mut inverse = Vec::with_capacity(n);
+        for b in &blocks {
+            match b.cholesky() {
+                Some(c) => inverse.push(c.inverse()),
+                None => return false,
+            }
+        }
+        let b: Vec<Vec3> = self
+            .members
+            .iter()
+            .map(|&p| dt * force[p as usize])
+            .collect();
+        let b_norm = b.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        if b_norm == 0.0 {
+            return true;
+        }
+        // Start from the explicit update Δv = dt F/m.
+        let mut x: Vec<Vec3> = (0..n)
+            .map(|l| b[l] / mass[self.members[l] as usize])
+            .collect();
+        let mut ax = vec![Vec3::zeros(); n];
+        self.multiply(mass, dampers, dt, &x, &mut ax);
+        let mut r: Vec<Vec3> = (0..n).map(|l| b[l] - ax[l]).collect();
+        let mut z: Vec<Vec3> = (0..n).map(|l| inverse[l] * r[l]).collect();
+        let mut p = z.clone();
+        let mut rz: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
+        let mut converged = false;
+        for _ in 0..CG_MAX_ITERATIONS {
+            if r.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt() <= CG_TOLERANCE * b_norm {
+                converged = true;
+                break;
+            }
+            self.multiply(mass, dampers, dt, &p, &mut ax);
+            let pap: f64 = (0..n).map(|l| p[l].dot(&ax[l])).sum();
+            if pap <= 0.0 {
+                return false;
+            }
+            let alpha = rz / pap;
+            for l in 0..n {
+                x[l] += alpha * p[l];
+                r[l] -= alpha * ax[l];
+                z[l] = inverse[l] * r[l];
+            }
+            let rz_next: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
+            let beta = rz_next / rz;
+            rz = rz_next;
+            for l in 0..n {
+                p[l] = z[l] + beta * p[l];
+            }
+            self.iterations += 1;
+        }
+        if !converged {
+            return false;
+        }
+        self.solves += 1;
+        for (l, &q) in self.members.iter().enumerate() {
+            force[q as usize] = x[l] * (mass[q as usize] / dt);
+        }
+        true
+    }
 }
+
+/// Relative residual at which [`ImplicitSolver::apply_iterative`] stops: the velocity
+/// change is then exact to ~κ·10⁻¹⁰, far below the step's first-order time error.
+pub const CG_TOLERANCE: f64 = 1e-10;
+/// Iteration cap of the conjugate gradients (the preconditioned system of a 4000-particle
+/// wet impact at 8.7 ns needs a few dozen).
+pub const CG_MAX_ITERATIONS: usize = 2000;
 
 #[cfg(test)]
 mod tests {
@@ -335,5 +491,22 @@ mod tests {
         assert!(solver.apply(&mut again, &mass, &dampers, dt));
         assert_eq!(solver.symbolic_builds, 1);
         assert_eq!(again, force);
+        // Conjugate gradients reach the same solution to the residual tolerance (κ ~1e2:
+        // 1e-10 relative residual ⇒ ≤ 1e-8 relative error; forces here are O(1)).
+        let mut iterative = force0;
+        let mut cg = ImplicitSolver::default();
+        assert!(cg.apply_iterative(&mut iterative, &mass, &dampers, dt));
+        for p in 0..3 {
+            for k in 0..3 {
+                assert!(
+                    (iterative[p][k] - force[p][k]).abs() <= 1e-8,
+                    "{p} {k}: {} vs {}",
+                    iterative[p][k],
+                    force[p][k]
+                );
+            }
+        }
+        // 9 unknowns: CG is exact in at most 9 iterations (3 blocks: fewer).
+        assert!(cg.iterations <= 9, "{}", cg.iterations);
     }
 }

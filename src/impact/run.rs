@@ -16,7 +16,9 @@
 use crate::agglomerate::formation::AgglomerateFile;
 use crate::analysis::{Analysis, AnalysisInput, AnalysisSettings, BondKind, CSV_HEADER, analyse};
 use crate::contact::LawKind;
-use crate::engine::{ExternalForce, SimConfig, Simulation, SimulationState, Wall};
+use crate::engine::{
+    ExternalForce, SimConfig, Simulation, SimulationState, ViscousIntegration, Wall,
+};
 use crate::error::{InputError, check};
 use crate::impact::bonds_and_wall_contacts;
 use crate::impact::stopping::{Sample, StoppingRule, Verdict};
@@ -33,7 +35,7 @@ use std::path::{Path, PathBuf};
 /// Version of [`ImpactCheckpoint`]'s shape. Numbered from 1001, apart from the agglomerate
 /// file's versions ([`crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION`]), so a reader
 /// tells the two apart by the first field ([`saved_kind`]).
-pub const IMPACT_CHECKPOINT_VERSION: u32 = 1001;
+pub const IMPACT_CHECKPOINT_VERSION: u32 = 1002;
 
 /// Steps per Hertz contact time for the dry default step.
 pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
@@ -53,11 +55,14 @@ pub struct ImpactSettings {
     /// Samples between checkpoints (0: none).
     pub checkpoint_every: u64,
     pub stopping: StoppingRule,
+    /// Time integration of the viscous lubrication damping (wet laws).
+    pub viscous_integration: ViscousIntegration,
 }
 
 /// Default time step [s]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
 /// contact (the smallest particle on the wall at V, and two smallest at 2V); wet, in addition
-/// at most half the engine's stability estimate (the viscous term, 2m*/c).
+/// at most half the engine's stability estimate (the viscous term 2m*/c, when it is
+/// integrated explicitly; an implicit treatment leaves the Hertz bound).
 pub fn default_time_step(sim: &Simulation, velocity: f64) -> f64 {
     let p = &sim.particles;
     let m = &sim.config().materials;
@@ -157,6 +162,26 @@ impl Impact {
         stopping: Option<StoppingRule>,
         gap: f64,
     ) -> Result<Self, InputError> {
+        Self::with_integration(
+            agg,
+            velocity,
+            time_step,
+            stopping,
+            gap,
+            ViscousIntegration::Explicit,
+        )
+    }
+
+    /// [`Self::new`] with the viscous damping integrated by `integration`; the default time
+    /// step follows from it.
+    pub fn with_integration(
+        agg: &AgglomerateFile,
+        velocity: f64,
+        time_step: Option<f64>,
+        stopping: Option<StoppingRule>,
+        gap: f64,
+        integration: ViscousIntegration,
+    ) -> Result<Self, InputError> {
         check("--velocity", velocity, "(0, 100) m/s", |v| {
             v > 0.0 && v < 100.0
         })?;
@@ -177,6 +202,7 @@ impl Impact {
             external: ExternalForce::None,
         };
         let mut sim = Simulation::restore(config.clone(), state)?;
+        sim.restore_viscous_integration(integration);
         sim.evaluate_forces(false);
         let dt = match time_step {
             Some(dt) => check("--time-step", dt, "(0, inf) s", |x| x > 0.0)?,
@@ -200,6 +226,7 @@ impl Impact {
             dump_every: 20,
             checkpoint_every: 100,
             stopping,
+            viscous_integration: integration,
         };
         let (initial_bonds, _) = bonds_and_wall_contacts(&sim);
         let incident = crate::analysis::kinetic_energy(&sim.particles);
@@ -234,7 +261,8 @@ impl Impact {
                 ),
             });
         }
-        let sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
+        let mut sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
+        sim.restore_viscous_integration(ck.settings.viscous_integration);
         Ok(Impact {
             analysis: AnalysisSettings::thesis(ck.kind),
             sim,

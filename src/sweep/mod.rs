@@ -36,6 +36,10 @@ pub struct SweepCase {
 pub struct SweepPlan {
     /// Particles per agglomerate.
     pub particles: usize,
+    /// Time integration of the viscous damping in the wet impacts (plans written before
+    /// this field existed mean explicit).
+    #[serde(default)]
+    pub viscous_integration: crate::engine::ViscousIntegration,
     pub cases: Vec<SweepCase>,
 }
 
@@ -87,7 +91,11 @@ impl SweepPlan {
                 }
             }
         }
-        SweepPlan { particles, cases }
+        SweepPlan {
+            particles,
+            viscous_integration: Default::default(),
+            cases,
+        }
     }
 
     pub fn save(&self, dir: &Path) -> Result<(), SweepError> {

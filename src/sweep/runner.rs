@@ -92,7 +92,14 @@ pub fn run_case(
     out: &Path,
 ) -> Result<Summary, BoxError> {
     let agg = agglomerate(dir, plan, case)?;
-    let mut impact = Impact::new(&agg, case.velocity, None, None, IMPACT_GAP)?;
+    let mut impact = Impact::with_integration(
+        &agg,
+        case.velocity,
+        None,
+        None,
+        IMPACT_GAP,
+        plan.viscous_integration,
+    )?;
     impact.ck.settings.dump_every = 0;
     impact.ck.settings.checkpoint_every = 0;
     let settings = serde_json::to_string_pretty(impact.settings())?;
