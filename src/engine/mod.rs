@@ -225,6 +225,9 @@ pub struct Simulation {
     viscous_count: Vec<u32>,
     viscous_load: Vec<f64>,
     dampers: Vec<Damper>,
+    /// The forces of the previous pass: the conjugate gradients' warm start (they hold
+    /// m Δv/dt of the last implicit solve, and are checkpointed with the state).
+    previous_force: Vec<Vec3>,
 }
 
 /// Default speed above which a particle counts as runaway [m/s] (impacts are ≤ 5.2 m/s).
@@ -314,6 +317,7 @@ impl Simulation {
             viscous_count: Vec::new(),
             viscous_load: Vec::new(),
             dampers: Vec::new(),
+            previous_force: Vec::new(),
             particles,
         };
         Ok(sim)
@@ -720,6 +724,7 @@ impl Simulation {
             viscous_count,
             viscous_load,
             dampers,
+            previous_force,
             ..
         } = self;
         let integration = *viscous_integration;
@@ -778,6 +783,10 @@ impl Simulation {
             }
         }
 
+        if integration == ViscousIntegration::ImplicitGlobalIterative {
+            previous_force.clear();
+            previous_force.extend_from_slice(force);
+        }
         // Forces start from the external force.
         for i in 0..n {
             force[i] = Vec3::zeros();
@@ -967,7 +976,7 @@ impl Simulation {
             // A failed factorisation (not SPD: cannot happen for m > 0, c ≥ 0) leaves the
             // explicit forces, which the blow-up check then reports.
             if integration == ViscousIntegration::ImplicitGlobalIterative {
-                implicit.apply_iterative(force, mass, dampers, step_dt);
+                implicit.apply_iterative(force, mass, dampers, step_dt, previous_force);
             } else {
                 implicit.apply(force, mass, dampers, step_dt);
             }

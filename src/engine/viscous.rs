@@ -300,14 +300,17 @@ impl ImplicitSolver {
     }
 
     /// As [`Self::apply`], solved by block-Jacobi preconditioned conjugate gradients to
-    /// ‖r‖ ≤ 10⁻¹⁰ ‖dt F‖. Returns false (forces untouched) without convergence in
-    /// [`CG_MAX_ITERATIONS`] or on a non-SPD block.
+    /// ‖r‖ ≤ 10⁻¹⁰ ‖dt F‖, starting from Δv = dt G/m with G = `guess` (the previous step's
+    /// forces, whose members hold m Δv/dt of the last solve; dt F/m where it is empty).
+    /// Returns false (forces untouched) without convergence in [`CG_MAX_ITERATIONS`] or on
+    /// a non-SPD block.
     pub fn apply_iterative(
         &mut self,
         force: &mut [Vec3],
         mass: &[f64],
         dampers: &[Damper],
         dt: f64,
+        guess: &[Vec3],
     ) -> bool {
         if dampers.is_empty() || dt <= 0.0 {
             return true;
@@ -343,10 +346,14 @@ impl ImplicitSolver {
         if b_norm == 0.0 {
             return true;
         }
-        // Start from the explicit update Δv = dt F/m.
-        let mut x: Vec<Vec3> = (0..n)
-            .map(|l| b[l] / mass[self.members[l] as usize])
-            .collect();
+        let start = |l: usize| {
+            let p = self.members[l] as usize;
+            match guess.get(p) {
+                Some(g) => dt * g / mass[p],
+                None => b[l] / mass[p],
+            }
+        };
+        let mut x: Vec<Vec3> = (0..n).map(start).collect();
         let mut ax = vec![Vec3::zeros(); n];
         self.multiply(mass, dampers, dt, &x, &mut ax);
         let mut r: Vec<Vec3> = (0..n).map(|l| b[l] - ax[l]).collect();
@@ -382,6 +389,7 @@ impl ImplicitSolver {
             return false;
         }
         self.solves += 1;
+
         for (l, &q) in self.members.iter().enumerate() {
             force[q as usize] = x[l] * (mass[q as usize] / dt);
         }
@@ -495,7 +503,7 @@ mod tests {
         // 1e-10 relative residual ⇒ ≤ 1e-8 relative error; forces here are O(1)).
         let mut iterative = force0;
         let mut cg = ImplicitSolver::default();
-        assert!(cg.apply_iterative(&mut iterative, &mass, &dampers, dt));
+        assert!(cg.apply_iterative(&mut iterative, &mass, &dampers, dt, &[]));
         for p in 0..3 {
             for k in 0..3 {
                 assert!(
