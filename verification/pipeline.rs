@@ -71,6 +71,37 @@ fn formation_with_dangling_branches_reaches_rest() {
     }
 }
 
+/// Before the first contact nothing is bonded: a rest criterion over the bonded particles
+/// alone saw an empty set and ended compaction at the first window (40 and 150 particles of
+/// seed 1 came out with no bond at all). Compaction watches every particle.
+#[test]
+fn small_agglomerates_are_compacted_and_bonded() {
+    for particles in [40, 150] {
+        let s = FormationSettings {
+            particles,
+            seed: 1,
+            ..FormationSettings::default()
+        };
+        let a = form(&s, |_, _, _| {}).expect("formation runs");
+        let bonds = pair_bonds_of_state(&a.state, a.law);
+        let c = characterise(
+            &a.state.particles,
+            &bonds,
+            &BondModel::thesis(BondKind::Dry),
+        );
+        assert!(
+            a.stages[0].peak_speed > 0.0,
+            "{particles}: {:?}",
+            a.stages[0]
+        );
+        assert_eq!(
+            c.coordination_histogram[0], 0,
+            "{particles}: unbonded particles {:?}",
+            c.coordination_histogram
+        );
+    }
+}
+
 #[test]
 fn formation_reaches_rest_and_is_characterised() {
     let a = dry();

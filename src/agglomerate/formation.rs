@@ -21,10 +21,10 @@
 //! ≥ 20–50 steps per collision); it is also ≤ 1/30 of the engine's per-contact stability bound.
 //!
 //! # Rest
-//! See [`RestCriterion`]: every bonded particle's speed relative to the agglomerate's
-//! rigid-body motion ([`max_speed`]) ≤ 1 mm/s (a particle without bonds has left the
-//! agglomerate: after the force is removed it flies on at constant speed forever) at every check over a trailing
-//! 20 µs window. The window is long enough that a particle starting from rest under the
+//! See [`RestCriterion`]: the speed relative to the agglomerate's rigid-body motion
+//! ([`max_speed`]) ≤ 1 mm/s at every check over a trailing 20 µs window, for every particle
+//! during compaction and for every bonded particle after release (a particle without bonds
+//! has then left the agglomerate: it flies on at constant speed forever); see [`Watched`]. The window is long enough that a particle starting from rest under the
 //! formation force cannot pass (10 g × 20 µs = 2 mm/s > 1 mm/s), and 1 mm/s is 0.2 % of the
 //! slowest impact (0.5 m/s, Table 4:1), i.e. a residual kinetic energy ≤ 4·10⁻⁶ of the
 //! incident one. At rest, the velocities are set to zero before the file is written (the
@@ -178,15 +178,31 @@ pub struct StageReport {
     pub wall_seconds: f64,
 }
 
-/// Runs `sim` until [`RestCriterion`] holds or `max_time` of stage time passed.
-/// `progress` is called at every check with (stage time, max speed).
+/// Which particles the rest criterion watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Watched {
+    /// Every particle: while the formation force pulls them in, an unbonded particle is
+    /// still falling (before its first contact nothing is bonded at all, and watching the
+    /// bonded ones alone would call an empty set at rest).
+    All,
+    /// Particles with a bond ([`bonded`]): with no force, an unbonded one has left.
+    Bonded,
+}
+
+/// Runs `sim` until [`RestCriterion`] holds for the `watched` particles or `max_time` of
+/// stage time passed. `progress` is called at every check with (stage time, max speed).
 pub fn run_to_rest(
     sim: &mut Simulation,
     name: &str,
     rest: RestCriterion,
     max_time: f64,
+    watched: Watched,
     mut progress: impl FnMut(f64, f64),
 ) -> Result<StageReport, SimulationError> {
+    let speed = |sim: &Simulation| match watched {
+        Watched::All => max_speed_of(&sim.particles, None),
+        Watched::Bonded => max_speed_of(&sim.particles, Some(&bonded(sim))),
+    };
     let start = sim.time();
     let start_steps = sim.steps();
     let clock = std::time::Instant::now();
@@ -194,7 +210,7 @@ pub fn run_to_rest(
     let mut peak: f64 = 0.0;
     let at_rest = loop {
         sim.run(rest.check_every.max(1))?;
-        let v = max_speed_of(&sim.particles, Some(&bonded(sim)));
+        let v = speed(sim);
         peak = peak.max(v);
         let t = sim.time() - start;
         progress(t, v);
@@ -211,7 +227,7 @@ pub fn run_to_rest(
         steps: sim.steps() - start_steps,
         at_rest,
         peak_speed: peak,
-        final_max_speed: max_speed_of(&sim.particles, Some(&bonded(sim))),
+        final_max_speed: speed(sim),
         final_kinetic_energy: sim.kinetic_energy(),
         bonds: sim.bonds().len(),
         wall_seconds: clock.elapsed().as_secs_f64(),
@@ -465,11 +481,17 @@ pub fn form(
             sim.set_external_force(ExternalForce::None);
             sim.evaluate_forces(false);
         }
+        let watched = if name == "compaction" {
+            Watched::All
+        } else {
+            Watched::Bonded
+        };
         let report = run_to_rest(
             &mut sim,
             name,
             settings.rest,
             settings.max_stage_time,
+            watched,
             |t, v| progress(name, t, v),
         )?;
         if report.peak_speed > FORMATION_REFERENCE_SPEED {

@@ -90,6 +90,7 @@ pub fn wet(
         "wetting",
         settings.rest,
         settings.max_time,
+        crate::agglomerate::formation::Watched::Bonded,
         progress,
     )?;
     crate::agglomerate::formation::stop_all(&mut sim.particles);
