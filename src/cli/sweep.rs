@@ -3,6 +3,8 @@
 
 use crate::error::{InputError, check};
 use crate::io::atomic::write_atomic;
+pub use crate::sweep::figures::mean_and_spread;
+use crate::sweep::figures::{liquid_label, thesis_column, write_figures};
 use crate::sweep::{
     self, CollectedRun, SweepPlan, THESIS_LIQUID_CONTENTS, THESIS_VELOCITIES, parse_shard,
     runner::run_case,
@@ -52,8 +54,17 @@ pub enum Action {
         #[arg(long, default_value = "1/1")]
         shard: String,
     },
-    /// Gathers every case's summary into DIR/results.csv and the Table 4:1/4:2 comparisons.
+    /// Gathers every case's summary into DIR/results.csv, the Table 4:1/4:2 comparisons,
+    /// Figs 4:5–4:7 and the regime borders.
     Collect { dir: PathBuf },
+    /// Figs 4:5–4:7, the regime borders and Tables 4:1/4:2 of one or more finished sweeps
+    /// (e.g. a dry and a wet sweep planned apart), written into OUTPUT.
+    Figures {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        output: PathBuf,
+    },
 }
 
 /// The plan of a preset.
@@ -144,15 +155,73 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             print!("{}", write_collected(&dir, &plan)?);
             Ok(())
         }
+        Action::Figures { dirs, output } => {
+            let runs = gather(&dirs)?;
+            write_atomic(&output.join("results.csv"), results_csv(&runs).as_bytes())?;
+            let table = fragmentation_table(&runs);
+            write_atomic(&output.join("tables_4_1_4_2.md"), table.as_bytes())?;
+            let report = write_figures(&runs, &output, &invoked_command())?;
+            print!("{table}");
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
+            Ok(())
+        }
     }
 }
 
-/// Collects a finished sweep into DIR/results.csv and DIR/tables_4_1_4_2.md; returns the table.
+/// The command line of this process, as "capdem ARGS".
+pub fn invoked_command() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    format!("capdem {}", args.join(" "))
+}
+
+/// The runs of several finished sweeps. Refuses sweeps of different particle counts and a
+/// (liquid content, velocity, seed) run twice.
+pub fn gather(dirs: &[PathBuf]) -> Result<Vec<CollectedRun>, Box<dyn std::error::Error>> {
+    let mut runs: Vec<CollectedRun> = Vec::new();
+    let mut particles = None;
+    for dir in dirs {
+        let plan = SweepPlan::load(dir)?;
+        if *particles.get_or_insert(plan.particles) != plan.particles {
+            return Err(format!(
+                "{}: particles = {}, but {} was planned with {}: sweeps of one figure must share the particle count",
+                dir.display(),
+                plan.particles,
+                dirs[0].display(),
+                particles.unwrap_or(0)
+            )
+            .into());
+        }
+        for run in sweep::collect(dir, &plan)? {
+            let same = |r: &CollectedRun| {
+                r.case.liquid_content == run.case.liquid_content
+                    && r.case.velocity == run.case.velocity
+                    && r.case.seed == run.case.seed
+            };
+            if let Some(other) = runs.iter().find(|r| same(r)) {
+                return Err(format!(
+                    "{}: case {} repeats case {} of an earlier sweep (same liquid content, velocity and seed)",
+                    dir.display(),
+                    run.case.id,
+                    other.case.id
+                )
+                .into());
+            }
+            runs.push(run);
+        }
+    }
+    Ok(runs)
+}
+
+/// Collects a finished sweep into DIR/results.csv, DIR/tables_4_1_4_2.md, Figs 4:5–4:7 and the
+/// regime borders (see [`write_figures`]); returns the table.
 pub fn write_collected(dir: &Path, plan: &SweepPlan) -> Result<String, Box<dyn std::error::Error>> {
     let runs = sweep::collect(dir, plan)?;
     write_atomic(&dir.join("results.csv"), results_csv(&runs).as_bytes())?;
     let table = fragmentation_table(&runs);
     write_atomic(&dir.join("tables_4_1_4_2.md"), table.as_bytes())?;
+    write_figures(&runs, dir, &invoked_command())?;
     Ok(table)
 }
 
@@ -188,31 +257,6 @@ pub fn results_csv(runs: &[CollectedRun]) -> String {
     out
 }
 
-/// Mean and sample standard deviation (0 for one value).
-pub fn mean_and_spread(values: &[f64]) -> (f64, f64) {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = if values.len() > 1 {
-        values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
-    } else {
-        0.0
-    };
-    (mean, var.sqrt())
-}
-
-/// Column of the thesis's Tables 4:1/4:2 (golden/) for a liquid content.
-fn thesis_column(liquid_content: f64) -> Option<&'static str> {
-    [
-        (0.0, "dry"),
-        (1e-4, "wet_0.01"),
-        (1e-3, "wet_0.1"),
-        (1e-2, "wet_1"),
-    ]
-    .iter()
-    .find(|(l, _)| (*l - liquid_content).abs() <= 1e-12)
-    .map(|(_, c)| *c)
-}
-
 /// "main (inner unit)" as the thesis prints it, without an empty parenthesis.
 fn with_parenthesis(main: String, inner: String, unit: &str) -> String {
     if inner.is_empty() {
@@ -238,6 +282,8 @@ pub fn fragmentation_table(runs: &[CollectedRun]) -> String {
         .iter()
         .map(|r| (r.case.liquid_content, r.case.velocity))
         .collect();
+    // Plans run liquid → seed → velocity: sort so each condition is one row, whatever the seeds.
+    conditions.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     conditions.dedup();
     let mut out = String::from(
         "# Tables 4:1 and 4:2 regenerated (capdem mean ± sample standard deviation over seeds, n seeds)\n\n\
@@ -268,11 +314,7 @@ pub fn fragmentation_table(runs: &[CollectedRun]) -> String {
             ),
             None => ("not in the thesis".into(), "not in the thesis".into()),
         };
-        let label = if liquid == 0.0 {
-            "dry".to_string()
-        } else {
-            format!("{} %", liquid * 100.0)
-        };
+        let label = liquid_label(liquid);
         let _ = writeln!(
             out,
             "| {label} | {velocity} | {} | {} | {} | {p41} | {} | {} | {p42} |",
@@ -309,6 +351,33 @@ mod tests {
             "1541 (38.5 %)"
         );
         assert_eq!(with_parenthesis("1".into(), String::new(), " %"), "1");
+    }
+
+    /// Two seeds in plan order (seed 1 at 1, 2 m/s, then seed 2 at 1, 2 m/s): one row per
+    /// (liquid content, velocity), each over both seeds.
+    #[test]
+    fn fragmentation_table_has_one_row_per_condition_over_seeds() {
+        use crate::sweep::figures::testing::{numbers, run};
+        let runs = vec![
+            run(0.0, 1.0, 1, numbers(2.0, 1.0)),
+            run(0.0, 2.0, 1, numbers(30.0, 4.0)),
+            run(0.0, 1.0, 2, numbers(4.0, 1.0)),
+            run(0.0, 2.0, 2, numbers(50.0, 4.0)),
+        ];
+        let table = fragmentation_table(&runs);
+        let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| dry")).collect();
+        assert_eq!(rows.len(), 2, "{table}");
+        // 1 m/s: 2 and 4 % → 3.0 ± √2 = 1.4 %; 20 and 40 particles → 30.0 ± 14.1.
+        assert!(
+            rows[0].starts_with("| dry | 1 | 2 | 30.0 ± 14.1 | 3.0 ± 1.4 |"),
+            "{}",
+            rows[0]
+        );
+        assert!(
+            rows[1].starts_with("| dry | 2 | 2 | 400.0 ± 141.4 | 40.0 ± 14.1 |"),
+            "{}",
+            rows[1]
+        );
     }
 
     #[test]

@@ -10,6 +10,7 @@
 //! - **Collect.** Reads every case's summary in plan order, so the table does not depend
 //!   on how the cases were sharded.
 
+pub mod figures;
 pub mod runner;
 
 use crate::analysis::Summary;

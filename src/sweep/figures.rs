@@ -1,0 +1,1323 @@
+//! Figs 4:5–4:7 and the regime borders of a collected sweep (thesis 4.3–4.5).
+//!
+//! A *condition* is one (liquid content, impact velocity). Its marker is the mean over the
+//! seeds that ran it and its error bar spans the seeds' min–max; the CSV beside each figure
+//! holds every plotted number (mean, sample standard deviation, min, max, n).
+//!
+//! Regime borders (thesis 4.5, "drawn by linear interpolation of total fragmentation
+//! results"): where the total fragmentation first reaches 3, 20 and 50 %, found by
+//! [`interpolate_crossing`] between the two bracketing samples of the mean curve, over impact
+//! velocity and over Δ (eq 67). The uncertainty of a border is the range of the same border
+//! found from each seed's own curve.
+
+use super::CollectedRun;
+use crate::analysis::Summary;
+use crate::analysis::regime::{
+    DISINTEGRATION_BORDER, MAJOR_FRAGMENTATION_BORDER, MINOR_DEFORMATION_BORDER, Regime,
+    interpolate_crossing,
+};
+use crate::io::atomic::write_atomic;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The three borders of thesis 4.5 [% of particles fragmented].
+pub const BORDER_LEVELS: [f64; 3] = [
+    MINOR_DEFORMATION_BORDER,
+    MAJOR_FRAGMENTATION_BORDER,
+    DISINTEGRATION_BORDER,
+];
+
+/// Particles of the thesis's agglomerate (Table 3:4): a Table 4:1 count without a printed
+/// percentage is taken as count / 4000.
+const THESIS_PARTICLES: f64 = 4000.0;
+
+const ERROR_BAR_NOTE: &str = "marker: mean over seeds; error bar: min–max over seeds";
+
+#[derive(Debug, Error)]
+pub enum FigureError {
+    #[error("no runs to plot")]
+    NoRuns,
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{figure}: plotting failed: {message}")]
+    Plot {
+        figure: &'static str,
+        message: String,
+    },
+}
+
+/// What [`write_figures`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureReport {
+    pub files: Vec<PathBuf>,
+    pub borders: Vec<Border>,
+}
+
+/// Mean and sample standard deviation (0 for one value).
+pub fn mean_and_spread(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = if values.len() > 1 {
+        values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (mean, var.sqrt())
+}
+
+/// One quantity over the seeds of a condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedStats {
+    pub mean: f64,
+    /// Sample standard deviation (0 for one seed).
+    pub sd: f64,
+    pub min: f64,
+    pub max: f64,
+    pub n: usize,
+}
+
+impl SeedStats {
+    /// `None` without values.
+    pub fn of(values: &[f64]) -> Option<Self> {
+        if values.is_empty() {
+            return None;
+        }
+        let (mean, sd) = mean_and_spread(values);
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Some(SeedStats {
+            mean,
+            sd,
+            min,
+            max,
+            n: values.len(),
+        })
+    }
+}
+
+/// A plotted quantity of the summary.
+#[derive(Debug, Clone, Copy)]
+pub struct Quantity {
+    /// Column name in the CSVs.
+    pub key: &'static str,
+    /// Axis label.
+    pub label: &'static str,
+    pub value: fn(&Summary) -> Option<f64>,
+}
+
+fn damage_ratio(s: &Summary) -> Option<f64> {
+    s.damage_ratio
+}
+fn initial_bonds_broken(s: &Summary) -> Option<f64> {
+    s.initial_bonds_broken
+}
+fn capture_ratio(s: &Summary) -> Option<f64> {
+    Some(s.capture_ratio)
+}
+fn adhesive_force(s: &Summary) -> Option<f64> {
+    Some(s.adhesive_force_n_per_g)
+}
+fn fragmented_percent(s: &Summary) -> Option<f64> {
+    Some(s.fragmented_percent)
+}
+fn delta(s: &Summary) -> Option<f64> {
+    s.delta
+}
+
+/// Fig 4:5: damage ratio (eq 63) and initial bonds broken (eq 64).
+pub const FIG_4_5: [Quantity; 2] = [
+    Quantity {
+        key: "damage_ratio",
+        label: "damage ratio (eq 63)",
+        value: damage_ratio,
+    },
+    Quantity {
+        key: "initial_bonds_broken",
+        label: "initial bonds broken (eq 64)",
+        value: initial_bonds_broken,
+    },
+];
+
+/// Fig 4:6: capture ratio (eq 65) and total adhesive force per gram (eq 66 dry, 59 wet).
+pub const FIG_4_6: [Quantity; 2] = [
+    Quantity {
+        key: "capture_ratio",
+        label: "capture ratio (eq 65)",
+        value: capture_ratio,
+    },
+    Quantity {
+        key: "adhesive_force_N_per_g",
+        label: "total adhesive force [N/g]",
+        value: adhesive_force,
+    },
+];
+
+/// Total fragmentation [%] (Table 4:1) and Δ (eq 67): the quantities of Fig 4:7.
+pub const FIG_4_7: [Quantity; 2] = [
+    Quantity {
+        key: "fragmented_percent",
+        label: "total fragmentation [%]",
+        value: fragmented_percent,
+    },
+    Quantity {
+        key: "delta",
+        label: "Δ (eq 67)",
+        value: delta,
+    },
+];
+
+/// Column of the thesis's Tables 4:1/4:2 (golden/) for a liquid content.
+pub fn thesis_column(liquid_content: f64) -> Option<&'static str> {
+    [
+        (0.0, "dry"),
+        (1e-4, "wet_0.01"),
+        (1e-3, "wet_0.1"),
+        (1e-2, "wet_1"),
+    ]
+    .iter()
+    .find(|(l, _)| (*l - liquid_content).abs() <= 1e-12)
+    .map(|(_, c)| *c)
+}
+
+/// "dry" or the liquid content in percent, e.g. "0.01 %".
+pub fn liquid_label(liquid_content: f64) -> String {
+    if liquid_content == 0.0 {
+        "dry".into()
+    } else {
+        // Rounded to 1e-9 % so that 1e-4 prints as 0.01, not 0.010000000000000002.
+        format!("{} %", (liquid_content * 100.0 * 1e9).round() / 1e9)
+    }
+}
+
+/// The runs of one (liquid content, velocity).
+#[derive(Debug, Clone)]
+pub struct Condition<'a> {
+    pub liquid_content: f64,
+    pub velocity: f64,
+    pub runs: Vec<&'a CollectedRun>,
+}
+
+impl Condition<'_> {
+    /// The quantity over this condition's seeds (runs where it is null are left out).
+    pub fn stats(&self, q: &Quantity) -> Option<SeedStats> {
+        let values: Vec<f64> = self
+            .runs
+            .iter()
+            .filter_map(|r| (q.value)(&r.summary))
+            .collect();
+        SeedStats::of(&values)
+    }
+}
+
+fn sorted_dedup(mut values: Vec<f64>) -> Vec<f64> {
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    values
+}
+
+/// The liquid contents of the runs, increasing.
+pub fn liquid_contents(runs: &[CollectedRun]) -> Vec<f64> {
+    sorted_dedup(runs.iter().map(|r| r.case.liquid_content).collect())
+}
+
+/// The conditions of one liquid content, by increasing velocity.
+pub fn conditions_of(runs: &[CollectedRun], liquid_content: f64) -> Vec<Condition<'_>> {
+    let mine: Vec<&CollectedRun> = runs
+        .iter()
+        .filter(|r| r.case.liquid_content == liquid_content)
+        .collect();
+    sorted_dedup(mine.iter().map(|r| r.case.velocity).collect())
+        .into_iter()
+        .map(|velocity| Condition {
+            liquid_content,
+            velocity,
+            runs: mine
+                .iter()
+                .copied()
+                .filter(|r| r.case.velocity == velocity)
+                .collect(),
+        })
+        .collect()
+}
+
+/// Every condition, by liquid content, then velocity.
+pub fn conditions(runs: &[CollectedRun]) -> Vec<Condition<'_>> {
+    liquid_contents(runs)
+        .into_iter()
+        .flat_map(|l| conditions_of(runs, l))
+        .collect()
+}
+
+/// Long-format CSV of `quantities` per condition.
+pub fn stats_csv(runs: &[CollectedRun], quantities: &[Quantity], command: &str) -> String {
+    let mut out = format!(
+        "# made by: {command}\n# {ERROR_BAR_NOTE}; sd = sample standard deviation\n\
+         liquid_content,velocity_m_per_s,quantity,mean,sd,min,max,n\n"
+    );
+    for c in conditions(runs) {
+        for q in quantities {
+            if let Some(s) = c.stats(q) {
+                let _ = writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{}",
+                    c.liquid_content, c.velocity, q.key, s.mean, s.sd, s.min, s.max, s.n
+                );
+            }
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------- borders
+
+/// Where a curve reaches a border level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Crossing {
+    /// Reached at this x, interpolated between the bracketing samples.
+    At(f64),
+    /// Already at or above the level at the first sample (`percent` at `x`): the border lies
+    /// below the sampled range.
+    BelowRange { percent: f64, x: f64 },
+    /// Never reached: the highest value is `max_percent` at `x`.
+    NotReached { max_percent: f64, x: f64 },
+    /// x does not increase (e.g. Δ falling with velocity), so there is no interpolation.
+    Unordered,
+    /// No samples.
+    NoData,
+}
+
+impl Crossing {
+    /// The border of `y` (sampled at `x`) at `level`.
+    pub fn find(x: &[f64], y: &[f64], level: f64) -> Crossing {
+        if x.is_empty() || x.len() != y.len() {
+            return Crossing::NoData;
+        }
+        if let Some(at) = interpolate_crossing(x, y, level) {
+            return Crossing::At(at);
+        }
+        if x.windows(2).any(|w| w[1] <= w[0]) || x.iter().chain(y).any(|v| !v.is_finite()) {
+            return Crossing::Unordered;
+        }
+        if y[0] >= level {
+            return Crossing::BelowRange {
+                percent: y[0],
+                x: x[0],
+            };
+        }
+        let k = (0..y.len()).fold(0, |k, i| if y[i] > y[k] { i } else { k });
+        Crossing::NotReached {
+            max_percent: y[k],
+            x: x[k],
+        }
+    }
+
+    pub fn value(self) -> Option<f64> {
+        match self {
+            Crossing::At(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    fn status(self) -> &'static str {
+        match self {
+            Crossing::At(_) => "reached",
+            Crossing::BelowRange { .. } => "below_range",
+            Crossing::NotReached { .. } => "not_reached",
+            Crossing::Unordered => "unordered",
+            Crossing::NoData => "no_data",
+        }
+    }
+
+    /// Human text: the value, or why there is none (x in `unit`).
+    pub fn describe(self, unit: &str) -> String {
+        match self {
+            Crossing::At(x) => format!("{}{unit}", sig(x)),
+            Crossing::BelowRange { percent, x } => {
+                format!(
+                    "below range ({} % already at {}{unit})",
+                    sig(percent),
+                    sig(x)
+                )
+            }
+            Crossing::NotReached { max_percent, x } => {
+                format!(
+                    "not reached (max {} % at {}{unit})",
+                    sig(max_percent),
+                    sig(x)
+                )
+            }
+            Crossing::Unordered => "x not increasing: no interpolation".into(),
+            Crossing::NoData => "no data".into(),
+        }
+    }
+}
+
+/// Four significant digits, trailing zeros dropped ("1.5", not "1.500").
+fn sig(x: f64) -> String {
+    let text = crate::golden::report::fmt_sig(x, 4);
+    if text.contains('.') && !text.contains('e') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// A border found from each seed's own curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerSeed {
+    /// Smallest and largest border over the seeds where it was reached.
+    pub range: Option<(f64, f64)>,
+    /// Seeds where the border was reached.
+    pub reached: usize,
+    /// Seeds with a curve.
+    pub seeds: usize,
+}
+
+impl PerSeed {
+    fn of(crossings: &[Crossing]) -> Self {
+        let at: Vec<f64> = crossings.iter().filter_map(|c| c.value()).collect();
+        let range = SeedStats::of(&at).map(|s| (s.min, s.max));
+        PerSeed {
+            range,
+            reached: at.len(),
+            seeds: crossings.len(),
+        }
+    }
+
+    fn describe(self, unit: &str) -> String {
+        let counted = format!("{}/{} seeds", self.reached, self.seeds);
+        match self.range {
+            Some((a, b)) => format!("{}–{}{unit} ({counted})", sig(a), sig(b)),
+            None => format!("– ({counted})"),
+        }
+    }
+}
+
+/// One border of one liquid content.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Border {
+    pub liquid_content: f64,
+    /// Total fragmentation level [%].
+    pub level: f64,
+    /// Impact velocity at the border, mean curve [m/s].
+    pub velocity: Crossing,
+    pub velocity_per_seed: PerSeed,
+    /// Δ at the border, mean curve over mean Δ.
+    pub delta: Crossing,
+    pub delta_per_seed: PerSeed,
+    /// The thesis's velocity at the border from the printed Table 4:1; `None` for a liquid
+    /// content the thesis did not simulate.
+    pub thesis_velocity: Option<Crossing>,
+}
+
+/// (x, total fragmentation) curve of the means over seeds, x = velocity or mean Δ.
+fn mean_curve(
+    conds: &[Condition],
+    x_of: impl Fn(&Condition) -> Option<f64>,
+) -> (Vec<f64>, Vec<f64>) {
+    conds
+        .iter()
+        .filter_map(|c| Some((x_of(c)?, c.stats(&FIG_4_7[0])?.mean)))
+        .unzip()
+}
+
+/// Each seed's own (x, total fragmentation) curve by increasing velocity; a seed missing Δ
+/// at any velocity has no Δ curve.
+fn seed_curves(runs: &[&CollectedRun], use_delta: bool) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut seeds: Vec<u64> = runs.iter().map(|r| r.case.seed).collect();
+    seeds.sort();
+    seeds.dedup();
+    seeds
+        .into_iter()
+        .filter_map(|seed| {
+            let mut mine: Vec<&&CollectedRun> =
+                runs.iter().filter(|r| r.case.seed == seed).collect();
+            mine.sort_by(|a, b| a.case.velocity.total_cmp(&b.case.velocity));
+            let x: Option<Vec<f64>> = mine
+                .iter()
+                .map(|r| {
+                    if use_delta {
+                        r.summary.delta
+                    } else {
+                        Some(r.case.velocity)
+                    }
+                })
+                .collect();
+            Some((
+                x?,
+                mine.iter().map(|r| r.summary.fragmented_percent).collect(),
+            ))
+        })
+        .collect()
+}
+
+fn per_seed(curves: &[(Vec<f64>, Vec<f64>)], level: f64) -> PerSeed {
+    let crossings: Vec<Crossing> = curves
+        .iter()
+        .map(|(x, y)| Crossing::find(x, y, level))
+        .collect();
+    PerSeed::of(&crossings)
+}
+
+/// The thesis's (velocity, total fragmentation %) from the printed Table 4:1: "-" (none
+/// reported) is 0 %, "*" (not simulated) is no sample, the printed percentage is used where
+/// there is one, else count / 4000.
+pub fn thesis_fragmentation(liquid_content: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let column = thesis_column(liquid_content)?;
+    let table = crate::golden::data::csv_table("table_4_1_fragmented.csv");
+    let percent_column = format!("{column}_percent");
+    let samples = table.rows.iter().filter_map(|row| {
+        let velocity: f64 = row["velocity_m_per_s"].parse().ok()?;
+        let (count, percent) = (row[column].trim(), row[&percent_column].trim());
+        let value = match (count, percent) {
+            ("*", _) => return None,
+            ("-", _) => 0.0,
+            (_, p) if !p.is_empty() => p.parse().ok()?,
+            (c, _) => 100.0 * c.parse::<f64>().ok()? / THESIS_PARTICLES,
+        };
+        Some((velocity, value))
+    });
+    Some(samples.unzip())
+}
+
+/// The three borders of every liquid content of the runs.
+pub fn borders(runs: &[CollectedRun]) -> Vec<Border> {
+    let mut out = Vec::new();
+    for liquid in liquid_contents(runs) {
+        let conds = conditions_of(runs, liquid);
+        let mine: Vec<&CollectedRun> = conds.iter().flat_map(|c| c.runs.clone()).collect();
+        let by_velocity = mean_curve(&conds, |c| Some(c.velocity));
+        let by_delta = mean_curve(&conds, |c| Some(c.stats(&FIG_4_7[1])?.mean));
+        let seed_velocity = seed_curves(&mine, false);
+        let seed_delta = seed_curves(&mine, true);
+        let thesis = thesis_fragmentation(liquid);
+        for level in BORDER_LEVELS {
+            out.push(Border {
+                liquid_content: liquid,
+                level,
+                velocity: Crossing::find(&by_velocity.0, &by_velocity.1, level),
+                velocity_per_seed: per_seed(&seed_velocity, level),
+                delta: Crossing::find(&by_delta.0, &by_delta.1, level),
+                delta_per_seed: per_seed(&seed_delta, level),
+                thesis_velocity: thesis.as_ref().map(|(x, y)| Crossing::find(x, y, level)),
+            });
+        }
+    }
+    out
+}
+
+pub fn borders_csv(borders: &[Border], command: &str) -> String {
+    let mut out = format!(
+        "# made by: {command}\n# border = total fragmentation level [%]; mean = interpolated on the \
+         mean-over-seeds curve; seed_min/seed_max = range of the per-seed borders\n\
+         liquid_content,border_percent,velocity_m_per_s,velocity_status,velocity_note,\
+         velocity_seed_min,velocity_seed_max,velocity_seeds_reached,seeds,delta,delta_status,\
+         delta_seed_min,delta_seed_max,delta_seeds_reached,delta_seeds,thesis_velocity_m_per_s,\
+         thesis_status,thesis_note\n"
+    );
+    let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    for b in borders {
+        let (ts, tv, tn) = match b.thesis_velocity {
+            Some(t) => (t.status(), num(t.value()), t.describe(" m/s")),
+            None => ("not_in_thesis", String::new(), String::new()),
+        };
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{tv},{ts},{tn}",
+            b.liquid_content,
+            b.level,
+            num(b.velocity.value()),
+            b.velocity.status(),
+            b.velocity.describe(" m/s"),
+            num(b.velocity_per_seed.range.map(|r| r.0)),
+            num(b.velocity_per_seed.range.map(|r| r.1)),
+            b.velocity_per_seed.reached,
+            b.velocity_per_seed.seeds,
+            num(b.delta.value()),
+            b.delta.status(),
+            num(b.delta_per_seed.range.map(|r| r.0)),
+            num(b.delta_per_seed.range.map(|r| r.1)),
+            b.delta_per_seed.reached,
+            b.delta_per_seed.seeds,
+        );
+    }
+    out
+}
+
+pub fn borders_md(borders: &[Border], command: &str) -> String {
+    let mut out = format!(
+        "# Regime borders (thesis 4.5, Fig 4:7)\n\nMade by: `{command}`\n\n\
+         A border is the impact velocity (or Δ, eq 67) at which the total fragmentation (Table 4:1, \
+         % of all particles) first reaches 3 % (minor → major deformation), 20 % (→ major \
+         fragmentation) or 50 % (→ disintegration), by linear interpolation between the two \
+         bracketing sampled velocities, as the thesis draws Fig 4:7. \"mean curve\": interpolated on \
+         the mean over seeds at each velocity (Δ: the mean Δ); \"per seed\": the range of the \
+         borders interpolated on each seed's own curve, with the number of seeds that reached it. \
+         The thesis's border is interpolated the same way from its printed Table 4:1 (one \
+         agglomerate; \"-\" read as 0 %, \"*\" not simulated, a count without a percentage as \
+         count / 4000).\n\n\
+         **Critical fragmentation velocity** = the velocity at which the total fragmentation \
+         first reaches 3 %.\n\n"
+    );
+    out.push_str("## Critical fragmentation velocities\n\n| liquid content | capdem, mean curve | capdem, per seed | thesis (Table 4:1) |\n| --- | --- | --- | --- |\n");
+    for b in borders
+        .iter()
+        .filter(|b| b.level == MINOR_DEFORMATION_BORDER)
+    {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            liquid_label(b.liquid_content),
+            b.velocity.describe(" m/s"),
+            b.velocity_per_seed.describe(" m/s"),
+            thesis_text(b),
+        );
+    }
+    out.push_str(
+        "\n## All borders\n\n| liquid content | border | velocity, mean curve | velocity, per seed | \
+         Δ, mean curve | Δ, per seed | thesis velocity |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for b in borders {
+        let _ = writeln!(
+            out,
+            "| {} | {} % | {} | {} | {} | {} | {} |",
+            liquid_label(b.liquid_content),
+            b.level,
+            b.velocity.describe(" m/s"),
+            b.velocity_per_seed.describe(" m/s"),
+            b.delta.describe(""),
+            b.delta_per_seed.describe(""),
+            thesis_text(b),
+        );
+    }
+    out
+}
+
+fn thesis_text(b: &Border) -> String {
+    b.thesis_velocity
+        .map_or("not in the thesis".into(), |t| t.describe(" m/s"))
+}
+
+// ---------------------------------------------------------------- plots
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+fn plot_err(figure: &'static str) -> impl Fn(String) -> FigureError {
+    move |message| FigureError::Plot { figure, message }
+}
+
+fn colour(k: usize) -> RGBColor {
+    let (r, g, b) = Palette99::pick(k).rgb();
+    RGBColor(r, g, b)
+}
+
+/// "dry (n = 3)" or "dry (n = 1–3)": the seeds behind a series.
+fn series_label(liquid: f64, ns: &[usize]) -> String {
+    let (lo, hi) = (
+        ns.iter().copied().min().unwrap_or(0),
+        ns.iter().copied().max().unwrap_or(0),
+    );
+    let n = if lo == hi {
+        format!("{lo}")
+    } else {
+        format!("{lo}–{hi}")
+    };
+    format!("{} (n = {n})", liquid_label(liquid))
+}
+
+/// (lower, upper) with a margin; a flat or empty range is widened.
+fn padded(values: impl Iterator<Item = f64>, fraction: f64) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = fraction * (hi - lo).max(1e-3 * hi.abs().max(1e-9));
+    (lo - pad, hi + pad)
+}
+
+/// Title on top, `footer` (the command and the error-bar note) at the bottom; returns the
+/// area between.
+fn framed<'a>(root: &Area<'a>, title: &str, footer: &str) -> Result<Area<'a>, String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let body = root
+        .titled(title, ("sans-serif", 20))
+        .map_err(|e| e.to_string())?;
+    let height = body.dim_in_pixel().1 as i32;
+    let (body, foot) = body.split_vertically(height - 24);
+    foot.draw_text(
+        footer,
+        &("sans-serif", 12).into_font().color(&BLACK),
+        (10, 4),
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(body)
+}
+
+/// One panel of Fig 4:5/4:6: `q` against velocity, one series per liquid content.
+fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<(), String> {
+    let series: Vec<(f64, Vec<(f64, SeedStats)>)> = liquid_contents(runs)
+        .into_iter()
+        .map(|l| {
+            let pts = conditions_of(runs, l)
+                .iter()
+                .filter_map(|c| Some((c.velocity, c.stats(q)?)))
+                .collect();
+            (l, pts)
+        })
+        .collect();
+    let all = || series.iter().flat_map(|(_, p)| p.iter());
+    let (x0, x1) = padded(all().map(|p| p.0), 0.06);
+    let (y0, y1) = padded(all().flat_map(|p| [p.1.min, p.1.max]), 0.08);
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("impact velocity [m/s]")
+        .y_desc(q.label)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (k, (liquid, pts)) in series.iter().enumerate() {
+        let c = colour(k);
+        let ns: Vec<usize> = pts.iter().map(|p| p.1.n).collect();
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|(v, s)| (*v, s.mean)),
+                c.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?
+            .label(series_label(*liquid, &ns))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        // The error bar's centre dot (radius 4 px) is the mean marker.
+        chart
+            .draw_series(pts.iter().map(|(v, s)| {
+                ErrorBar::new_vertical(*v, s.min, s.mean, s.max, c.filled().stroke_width(2), 8)
+            }))
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Fig 4:5 or 4:6: two panels against velocity, as an SVG string.
+pub fn velocity_figure_svg(
+    title: &str,
+    runs: &[CollectedRun],
+    quantities: &[Quantity],
+    command: &str,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 480)).into_drawing_area();
+        let footer = format!("{ERROR_BAR_NOTE}. Made by: {command}");
+        let body = framed(&root, title, &footer)?;
+        for (area, q) in body
+            .split_evenly((1, quantities.len()))
+            .iter()
+            .zip(quantities)
+        {
+            velocity_panel(area, runs, q)?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+/// Marker colour of a regime on the map.
+fn regime_colour(r: Regime) -> RGBColor {
+    match r {
+        Regime::MinorDeformation => RGBColor(44, 123, 182),
+        Regime::MajorDeformationMinorFragmentation => RGBColor(253, 174, 97),
+        Regime::MajorDeformationMajorFragmentation => RGBColor(215, 25, 28),
+        Regime::Disintegration => RGBColor(90, 0, 90),
+    }
+}
+
+const REGIMES: [(Regime, &str); 4] = [
+    (Regime::MinorDeformation, "minor deformation (< 3 %)"),
+    (
+        Regime::MajorDeformationMinorFragmentation,
+        "major deformation, minor fragmentation (3–20 %)",
+    ),
+    (
+        Regime::MajorDeformationMajorFragmentation,
+        "major deformation, major fragmentation (20–50 %)",
+    ),
+    (Regime::Disintegration, "disintegration (> 50 %)"),
+];
+
+/// A map marker: (mean Δ, row, velocity, regime of the mean total fragmentation).
+type MapPoint = (f64, f64, f64, Regime);
+
+fn map_points(runs: &[CollectedRun], rows: &[f64]) -> Vec<MapPoint> {
+    conditions(runs)
+        .iter()
+        .filter_map(|c| {
+            let row = rows.iter().position(|&l| l == c.liquid_content)? as f64;
+            let delta = c.stats(&FIG_4_7[1])?.mean;
+            let percent = c.stats(&FIG_4_7[0])?.mean;
+            Some((
+                delta,
+                row,
+                c.velocity,
+                Regime::from_fragmentation_percent(percent),
+            ))
+        })
+        .filter(|p| p.0 > 0.0 && p.0.is_finite())
+        .collect()
+}
+
+/// Fig 4:7, the regime map, as an SVG string.
+pub fn regime_map_svg(
+    runs: &[CollectedRun],
+    borders: &[Border],
+    command: &str,
+) -> Result<String, String> {
+    let rows = liquid_contents(runs);
+    let points = map_points(runs, &rows);
+    let border_x = borders.iter().flat_map(|b| {
+        let r = b.delta_per_seed.range.map(|(a, z)| [a, z]);
+        b.delta.value().into_iter().chain(r.into_iter().flatten())
+    });
+    let (lo, hi) = points
+        .iter()
+        .map(|p| p.0)
+        .chain(border_x)
+        .filter(|x| *x > 0.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    let (x0, x1) = if lo <= hi {
+        (lo / 2.0, hi * 2.0)
+    } else {
+        (0.1, 10.0)
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 200 + 90 * rows.len() as u32))
+            .into_drawing_area();
+        let footer = format!(
+            "marker: mean Δ, coloured by the regime of the mean total fragmentation, labelled with \
+             the velocity [m/s]; border bars: min–max of per-seed borders. Made by: {command}"
+        );
+        let body = framed(&root, "Fig 4:7 (capdem): regime map", &footer)?;
+        let mut chart = ChartBuilder::on(&body)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(90)
+            .build_cartesian_2d((x0..x1).log_scale(), -0.6..(rows.len() as f64 - 0.4))
+            .map_err(|e| e.to_string())?;
+        let labels: Vec<String> = rows.iter().map(|&l| liquid_label(l)).collect();
+        let row_label = |y: &f64| {
+            let i = y.round();
+            let on_row = (y - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len();
+            if on_row {
+                labels[i as usize].clone()
+            } else {
+                String::new()
+            }
+        };
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .x_desc("Δ = incident kinetic energy / bond energy (eq 67)")
+            .y_desc("liquid content")
+            .y_labels(10 * rows.len().max(1) + 1)
+            .y_label_formatter(&row_label)
+            .x_label_formatter(&|x| sig(*x))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        draw_borders(&mut chart, borders, &rows)?;
+        draw_map_points(&mut chart, &points)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(("sans-serif", 11))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+type MapChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<
+        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::types::RangedCoordf64,
+    >,
+>;
+
+fn draw_map_points(chart: &mut MapChart, points: &[MapPoint]) -> Result<(), String> {
+    for (regime, name) in REGIMES {
+        let c = regime_colour(regime);
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .filter(|p| p.3 == regime)
+                    .map(|p| Circle::new((p.0, p.1), 6, c.filled())),
+            )
+            .map_err(|e| e.to_string())?
+            .label(name)
+            .legend(move |(x, y)| Rectangle::new([(x + 4, y - 5), (x + 14, y + 5)], c.filled()));
+    }
+    chart
+        .draw_series(points.iter().map(|p| {
+            Text::new(
+                format!("{}", p.2),
+                (p.0, p.1 + 0.12),
+                ("sans-serif", 11).into_font(),
+            )
+        }))
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// The borders over Δ, one line per level through the liquid-content rows, and the per-seed
+/// ranges as horizontal bars.
+fn draw_borders(chart: &mut MapChart, borders: &[Border], rows: &[f64]) -> Result<(), String> {
+    for (k, level) in BORDER_LEVELS.iter().enumerate() {
+        let c = colour(k + 5);
+        let mine: Vec<(usize, &Border)> = borders
+            .iter()
+            .filter(|b| b.level == *level)
+            .filter_map(|b| Some((rows.iter().position(|&l| l == b.liquid_content)?, b)))
+            .collect();
+        let line: Vec<(f64, f64)> = mine
+            .iter()
+            .filter_map(|(row, b)| Some((b.delta.value()?, *row as f64)))
+            .collect();
+        chart
+            .draw_series(DashedLineSeries::new(line.clone(), 8, 4, c.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label(format!("{level} % border (mean curve)"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        chart
+            .draw_series(line.iter().map(|&p| Cross::new(p, 5, c.stroke_width(2))))
+            .map_err(|e| e.to_string())?;
+        for (row, b) in &mine {
+            if let Some((a, z)) = b.delta_per_seed.range {
+                let y = *row as f64;
+                let bar = [
+                    vec![(a, y), (z, y)],
+                    vec![(a, y - 0.08), (a, y + 0.08)],
+                    vec![(z, y - 0.08), (z, y + 0.08)],
+                ];
+                chart
+                    .draw_series(
+                        bar.into_iter()
+                            .map(|p| PathElement::new(p, c.stroke_width(1))),
+                    )
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------- output
+
+fn write(out: &Path, name: &str, text: &str, files: &mut Vec<PathBuf>) -> Result<(), FigureError> {
+    let path = out.join(name);
+    write_atomic(&path, text.as_bytes()).map_err(|source| FigureError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    files.push(path);
+    Ok(())
+}
+
+/// Writes Figs 4:5–4:7 (SVG, each with its CSV) and the regime borders (CSV, Markdown) into
+/// `out`; `command` is the command line named in every file.
+pub fn write_figures(
+    runs: &[CollectedRun],
+    out: &Path,
+    command: &str,
+) -> Result<FigureReport, FigureError> {
+    if runs.is_empty() {
+        return Err(FigureError::NoRuns);
+    }
+    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let borders = borders(runs);
+    let mut files = Vec::new();
+    let fig45 = velocity_figure_svg(
+        "Fig 4:5 (capdem): damage ratio and initial bonds broken",
+        runs,
+        &FIG_4_5,
+        command,
+    )
+    .map_err(plot_err("fig_4_5.svg"))?;
+    write(out, "fig_4_5.svg", &fig45, &mut files)?;
+    write(
+        out,
+        "fig_4_5.csv",
+        &stats_csv(runs, &FIG_4_5, command),
+        &mut files,
+    )?;
+    let fig46 = velocity_figure_svg(
+        "Fig 4:6 (capdem): capture ratio and total adhesive force per gram",
+        runs,
+        &FIG_4_6,
+        command,
+    )
+    .map_err(plot_err("fig_4_6.svg"))?;
+    write(out, "fig_4_6.svg", &fig46, &mut files)?;
+    write(
+        out,
+        "fig_4_6.csv",
+        &stats_csv(runs, &FIG_4_6, command),
+        &mut files,
+    )?;
+    let fig47 = regime_map_svg(runs, &borders, command).map_err(plot_err("fig_4_7.svg"))?;
+    write(out, "fig_4_7.svg", &fig47, &mut files)?;
+    write(
+        out,
+        "fig_4_7.csv",
+        &stats_csv(runs, &FIG_4_7, command),
+        &mut files,
+    )?;
+    write(
+        out,
+        "regime_borders.csv",
+        &borders_csv(&borders, command),
+        &mut files,
+    )?;
+    write(
+        out,
+        "regime_borders.md",
+        &borders_md(&borders, command),
+        &mut files,
+    )?;
+    Ok(FigureReport { files, borders })
+}
+
+/// Hand-made runs for the tests of this module and of `cli::sweep`.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::CollectedRun;
+    use crate::analysis::{BondKind, BondStats, Regime, Summary};
+    use crate::sweep::SweepCase;
+
+    /// The numbers a test sets; everything else is a fixed placeholder.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Numbers {
+        pub fragmented_percent: f64,
+        pub delta: Option<f64>,
+        pub damage_ratio: Option<f64>,
+        pub capture_ratio: f64,
+    }
+
+    pub fn numbers(fragmented_percent: f64, delta: f64) -> Numbers {
+        Numbers {
+            fragmented_percent,
+            delta: Some(delta),
+            damage_ratio: Some(0.1),
+            capture_ratio: 0.05,
+        }
+    }
+
+    /// A run of 1000 particles (so fragmented_particles = 10 × percent).
+    pub fn run(liquid_content: f64, velocity: f64, seed: u64, n: Numbers) -> CollectedRun {
+        let particles = 1000;
+        let fragmented = (n.fragmented_percent * 10.0).round() as usize;
+        let summary = Summary {
+            damage_ratio: n.damage_ratio,
+            initial_bonds_broken: n.damage_ratio.map(|d| d / 2.0),
+            capture_ratio: n.capture_ratio,
+            adhesive_force_n_per_g: 2.0 * n.capture_ratio,
+            fragmented_particles: fragmented,
+            fragments: fragmented / 10,
+            singles_and_binaries: fragmented / 2,
+            delta: n.delta,
+            regime: Regime::from_fragmentation_percent(n.fragmented_percent),
+            model: if liquid_content == 0.0 {
+                BondKind::Dry
+            } else {
+                BondKind::Wet
+            },
+            particles,
+            fragmented_percent: n.fragmented_percent,
+            residual_particles: particles - fragmented,
+            particles_in_fragments: fragmented / 2,
+            singles: fragmented / 4,
+            captured_particles: (n.capture_ratio * particles as f64) as usize,
+            adhesive_force_n: 1e-6,
+            mass_kg: 1e-6,
+            bond_counts: BondStats {
+                bonds: 0,
+                initial_bonds: 0,
+                initial_bonds_intact: 0,
+                damage_ratio: None,
+                initial_bonds_broken: None,
+            },
+            bond_energy_j: 1e-12,
+            incident_kinetic_energy_j: None,
+            kinetic_energy_j: 0.0,
+            neighbour_radius_m: 70e-6,
+            min_points: 3,
+        };
+        let wetness = if liquid_content == 0.0 {
+            "dry".to_string()
+        } else {
+            format!("wet{liquid_content}")
+        };
+        CollectedRun {
+            case: SweepCase {
+                id: format!("{wetness}_v{velocity}_seed{seed}"),
+                liquid_content,
+                velocity,
+                seed,
+            },
+            summary,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testing::{numbers, run};
+    use super::*;
+
+    /// Interpolations below are exact in a few ulps; 1e-12 allows for the rounding of
+    /// x0 + t (x1 − x0) with O(1) numbers.
+    const TOL: f64 = 1e-12;
+
+    /// Dry, seeds 1 and 2 at 1, 2 and 3 m/s, plan order (liquid → seed → velocity).
+    /// Fragmentation [%]: seed 1: 0, 6, 30; seed 2: 2, 4, 50.
+    /// Δ: seed 1: 1, 4, 9; seed 2: 3, 6, 11.
+    fn two_seeds() -> Vec<CollectedRun> {
+        let table = [
+            (1, [(1.0, 0.0, 1.0), (2.0, 6.0, 4.0), (3.0, 30.0, 9.0)]),
+            (2, [(1.0, 2.0, 3.0), (2.0, 4.0, 6.0), (3.0, 50.0, 11.0)]),
+        ];
+        table
+            .iter()
+            .flat_map(|(seed, rows)| {
+                rows.iter()
+                    .map(move |&(v, pct, delta)| run(0.0, v, *seed, numbers(pct, delta)))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn seed_stats_are_mean_sample_sd_min_max() {
+        let s = SeedStats::of(&[1.0, 2.0, 3.0, 6.0]).unwrap();
+        assert_eq!((s.mean, s.min, s.max, s.n), (3.0, 1.0, 6.0, 4));
+        // Σ (x − 3)² = 4 + 1 + 0 + 9 = 14, / (n − 1) = 14/3.
+        assert!((s.sd - (14.0f64 / 3.0).sqrt()).abs() < TOL);
+        assert_eq!(SeedStats::of(&[]), None);
+        assert_eq!(SeedStats::of(&[7.0]).unwrap().sd, 0.0);
+    }
+
+    #[test]
+    fn conditions_group_the_seeds_of_each_velocity() {
+        let runs = two_seeds();
+        let conds = conditions(&runs);
+        assert_eq!(
+            conds.iter().map(|c| c.velocity).collect::<Vec<_>>(),
+            [1.0, 2.0, 3.0]
+        );
+        // 2 m/s: fragmentation 6 and 4 → mean 5, sd √2, min 4, max 6.
+        let s = conds[1].stats(&FIG_4_7[0]).unwrap();
+        assert_eq!((s.mean, s.min, s.max, s.n), (5.0, 4.0, 6.0, 2));
+        assert!((s.sd - 2f64.sqrt()).abs() < TOL);
+        // A null damage ratio is left out of n, not counted as 0.
+        let mut runs = runs;
+        runs[4].summary.damage_ratio = None; // seed 2 at 2 m/s
+        let s = conditions(&runs)[1].stats(&FIG_4_5[0]).unwrap();
+        assert_eq!(s.n, 1);
+    }
+
+    #[test]
+    fn borders_are_interpolated_on_the_mean_curve_and_per_seed() {
+        let runs = two_seeds();
+        let b = borders(&runs);
+        assert_eq!(b.len(), 3);
+        // Mean curve: 1 m/s 1 %, 2 m/s 5 %, 3 m/s 40 %; mean Δ 2, 5, 10.
+        // 3 % border: 1 + (3 − 1)/(5 − 1) = 1.5 m/s; Δ = 2 + 0.5·3 = 3.5.
+        let three = &b[0];
+        assert_eq!(three.level, 3.0);
+        assert!((three.velocity.value().unwrap() - 1.5).abs() < TOL);
+        assert!((three.delta.value().unwrap() - 3.5).abs() < TOL);
+        // Per seed: seed 1 (0 → 6 %): 1.5 m/s, Δ 1 + 0.5·3 = 2.5; seed 2 (2 → 4 %):
+        // 1 + 1/2 = 1.5 m/s, Δ 3 + 0.5·3 = 4.5.
+        let (lo, hi) = three.velocity_per_seed.range.unwrap();
+        assert!((lo - 1.5).abs() < TOL && (hi - 1.5).abs() < TOL);
+        let (lo, hi) = three.delta_per_seed.range.unwrap();
+        assert!((lo - 2.5).abs() < TOL && (hi - 4.5).abs() < TOL);
+        assert_eq!(
+            (
+                three.velocity_per_seed.reached,
+                three.velocity_per_seed.seeds
+            ),
+            (2, 2)
+        );
+        // 20 % border: mean 2 + 15/35 m/s; seed 1 2 + 14/24, seed 2 2 + 16/46.
+        let twenty = &b[1];
+        assert!((twenty.velocity.value().unwrap() - (2.0 + 15.0 / 35.0)).abs() < TOL);
+        let (lo, hi) = twenty.velocity_per_seed.range.unwrap();
+        assert!((lo - (2.0 + 16.0 / 46.0)).abs() < TOL);
+        assert!((hi - (2.0 + 14.0 / 24.0)).abs() < TOL);
+        // 50 %: the mean peaks at 40 %; only seed 2 gets there, exactly at 3 m/s.
+        let fifty = &b[2];
+        assert_eq!(
+            fifty.velocity,
+            Crossing::NotReached {
+                max_percent: 40.0,
+                x: 3.0
+            }
+        );
+        assert_eq!(
+            fifty.velocity.describe(" m/s"),
+            "not reached (max 40 % at 3 m/s)"
+        );
+        assert_eq!(fifty.velocity_per_seed.range, Some((3.0, 3.0)));
+        assert_eq!(fifty.velocity_per_seed.reached, 1);
+    }
+
+    #[test]
+    fn a_border_below_the_first_velocity_is_not_called_not_reached() {
+        let c = Crossing::find(&[1.0, 2.0], &[4.0, 10.0], 3.0);
+        assert_eq!(
+            c,
+            Crossing::BelowRange {
+                percent: 4.0,
+                x: 1.0
+            }
+        );
+        assert_eq!(
+            Crossing::find(&[2.0, 1.0], &[0.0, 10.0], 3.0),
+            Crossing::Unordered
+        );
+        assert_eq!(Crossing::find(&[], &[], 3.0), Crossing::NoData);
+    }
+
+    /// Thesis dry column of Table 4:1 (golden/table_4_1_fragmented.csv): 0.5 m/s "1" with no
+    /// percentage → 1/4000 = 0.025 %; 1 m/s 2.6 %; 1.5 m/s 27.3 %; 2 m/s 38.5 %; 2.5 m/s
+    /// 65.0 %; 3 m/s 69.5 %; 5.2 m/s "*" (not simulated).
+    /// 3 %: 1 + 0.5 (3 − 2.6)/(27.3 − 2.6) = 1 + 0.2/24.7 = 1.008097… m/s.
+    /// 20 %: 1 + 0.5 (20 − 2.6)/24.7 = 1 + 8.7/24.7 = 1.352227… m/s.
+    /// 50 %: 2 + 0.5 (50 − 38.5)/(65 − 38.5) = 2 + 5.75/26.5 = 2.216981… m/s.
+    #[test]
+    fn thesis_dry_borders_from_the_printed_table() {
+        let (v, pct) = thesis_fragmentation(0.0).unwrap();
+        assert_eq!(v, [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
+        assert_eq!(pct[0], 0.025);
+        let critical = Crossing::find(&v, &pct, 3.0).value().unwrap();
+        assert!((critical - (1.0 + 0.2 / 24.7)).abs() < TOL, "{critical}");
+        assert!((critical - 1.008097).abs() < 1e-6);
+        let twenty = Crossing::find(&v, &pct, 20.0).value().unwrap();
+        assert!((twenty - (1.0 + 8.7 / 24.7)).abs() < TOL);
+        let fifty = Crossing::find(&v, &pct, 50.0).value().unwrap();
+        assert!((fifty - (2.0 + 5.75 / 26.5)).abs() < TOL);
+        // The same through the borders of a run set.
+        let b = borders(&two_seeds());
+        assert_eq!(b[0].thesis_velocity.unwrap().value(), Some(critical));
+    }
+
+    /// Thesis 1 % column: "-" up to 2.5 m/s (0 %), 3 m/s 0.05 %, 5.2 m/s 6.475 %:
+    /// 3 % at 3 + 2.2 (3 − 0.05)/(6.475 − 0.05) = 3 + 6.49/6.425 = 4.010117… m/s; 20 % never.
+    #[test]
+    fn thesis_wet_borders_read_dashes_as_zero() {
+        let (v, pct) = thesis_fragmentation(1e-2).unwrap();
+        assert_eq!(v, [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 5.2]);
+        assert_eq!(&pct[..5], &[0.0; 5]);
+        let critical = Crossing::find(&v, &pct, 3.0).value().unwrap();
+        assert!((critical - (3.0 + 6.49 / 6.425)).abs() < TOL, "{critical}");
+        assert_eq!(
+            Crossing::find(&v, &pct, 20.0),
+            Crossing::NotReached {
+                max_percent: 6.475,
+                x: 5.2
+            }
+        );
+        assert!(thesis_fragmentation(0.05).is_none());
+    }
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("capdem-figures-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    /// Dry (two seeds, above) and 0.1 % (one seed, 2 and 3 m/s).
+    fn dry_and_wet() -> Vec<CollectedRun> {
+        let mut runs = two_seeds();
+        runs.push(run(1e-3, 2.0, 1, numbers(0.5, 0.8)));
+        runs.push(run(1e-3, 3.0, 1, numbers(4.0, 1.8)));
+        runs
+    }
+
+    #[test]
+    fn figures_are_written_with_one_marker_per_condition() {
+        let runs = dry_and_wet();
+        let out = temp_dir("write");
+        let report = write_figures(&runs, &out, "capdem test figures").unwrap();
+        assert_eq!(report.files.len(), 8);
+        let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+        // 5 conditions (3 dry, 2 wet); each panel draws one error-bar dot per condition, and
+        // nothing else in these figures is a circle.
+        for fig in ["fig_4_5.svg", "fig_4_6.svg"] {
+            let svg = read(fig);
+            assert_eq!(svg.matches("<circle").count(), 2 * 5, "{fig}");
+            assert!(
+                svg.contains("dry (n = 2)") && svg.contains("0.1 % (n = 1)"),
+                "{fig}"
+            );
+            assert!(svg.contains("capdem test figures"), "{fig}");
+        }
+        // The map: one regime marker per condition with Δ.
+        let map = read("fig_4_7.svg");
+        assert_eq!(map.matches("<circle").count(), 5);
+        assert!(map.contains("3 % border") && map.contains("minor deformation"));
+        // The data behind Fig 4:5: 5 conditions × 2 quantities, after 3 header lines.
+        let csv = read("fig_4_5.csv");
+        assert_eq!(csv.lines().count(), 3 + 10);
+        assert!(csv.contains("0,2,damage_ratio,0.1,0,0.1,0.1,2"), "{csv}");
+        // Borders: 2 liquid contents × 3 levels after 3 header lines.
+        let borders = read("regime_borders.csv");
+        assert_eq!(borders.lines().count(), 3 + 6);
+        // Wet 0.1 %: 0.5 % at 2 m/s, 4 % at 3 m/s → 3 % at 2 + 2.5/3.5 = 2.714 m/s.
+        let md = read("regime_borders.md");
+        assert!(md.contains("| 0.1 % | 2.714 m/s |"), "{md}");
+        assert!(md.contains("not reached (max 4 % at 3 m/s)"), "{md}");
+        // Thesis 0.1 %: 2.5 m/s 0.15 %, 3 m/s 1.4 %, 5.2 m/s 16.9 %:
+        // 3 % at 3 + 2.2 · 1.6/15.5 = 3.227 m/s.
+        assert!(md.contains("3.227 m/s"), "{md}");
+        std::fs::remove_dir_all(out).unwrap();
+    }
+
+    #[test]
+    fn no_runs_is_an_error() {
+        let out = temp_dir("empty");
+        assert!(matches!(
+            write_figures(&[], &out, "x"),
+            Err(FigureError::NoRuns)
+        ));
+    }
+}
