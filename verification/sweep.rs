@@ -1,7 +1,8 @@
 //! The sweep end to end through the `capdem` binary, on a 40-particle agglomerate: a sweep
 //! run in two shards, out of order, collects to exactly the same
 //! results as one process, and a finished case is never run again (a killed shard resuming
-//! is tested in `src/sweep/mod.rs`).
+//! is tested in `src/sweep/mod.rs`); collect and `sweep figures` write Figs 4:5–4:7 and the
+//! regime borders.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -72,6 +73,42 @@ fn sharded_and_resumed_sweep_collects_like_one_process() {
     assert_eq!(
         std::fs::read_to_string(sharded.join("results.csv")).unwrap(),
         reference
+    );
+
+    // Collect also drew the figures and the borders into the sweep folder.
+    for name in [
+        "fig_4_5.svg",
+        "fig_4_6.svg",
+        "fig_4_7.svg",
+        "regime_borders.md",
+    ] {
+        assert!(sharded.join(name).is_file(), "{name}");
+    }
+    // Two sweeps holding the same runs are refused, naming the repeated case.
+    let twice = Command::new(env!("CARGO_BIN_EXE_capdem"))
+        .args(["sweep", "figures", d, single.to_str().unwrap(), "--output"])
+        .arg(sharded.join("figures"))
+        .output()
+        .unwrap();
+    assert!(!twice.status.success());
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("repeats case dry_v2_seed1"));
+    // One sweep: the combined table, the figures and the borders, each naming the command.
+    let out = sharded.join("figures");
+    capdem(&["sweep", "figures", d, "--output", out.to_str().unwrap()]);
+    let table = std::fs::read_to_string(out.join("tables_4_1_4_2.md")).unwrap();
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.starts_with("| dry | 2 |"))
+            .count(),
+        1
+    );
+    let md = std::fs::read_to_string(out.join("regime_borders.md")).unwrap();
+    assert!(md.contains("capdem sweep figures"), "{md}");
+    // The thesis's dry critical velocity (1 + 0.2/24.7 m/s, see src/sweep/figures.rs).
+    assert!(
+        md.contains("| dry | 3 % |") && md.contains("1.008 m/s"),
+        "{md}"
     );
 
     std::fs::remove_dir_all(single).unwrap();

@@ -310,7 +310,8 @@ impl Crossing {
                 x: x[0],
             };
         }
-        let k = (0..y.len()).fold(0, |k, i| if y[i] > y[k] { i } else { k });
+        // The last sample of the maximum: "max 0 % at 3 m/s" reads as "up to 3 m/s".
+        let k = (0..y.len()).fold(0, |k, i| if y[i] >= y[k] { i } else { k });
         Crossing::NotReached {
             max_percent: y[k],
             x: x[k],
@@ -375,6 +376,8 @@ pub struct PerSeed {
     pub range: Option<(f64, f64)>,
     /// Seeds where the border was reached.
     pub reached: usize,
+    /// Seeds already above the level at their first velocity (border below the range).
+    pub below_range: usize,
     /// Seeds with a curve.
     pub seeds: usize,
 }
@@ -383,15 +386,23 @@ impl PerSeed {
     fn of(crossings: &[Crossing]) -> Self {
         let at: Vec<f64> = crossings.iter().filter_map(|c| c.value()).collect();
         let range = SeedStats::of(&at).map(|s| (s.min, s.max));
+        let below_range = crossings
+            .iter()
+            .filter(|c| matches!(c, Crossing::BelowRange { .. }))
+            .count();
         PerSeed {
             range,
             reached: at.len(),
+            below_range,
             seeds: crossings.len(),
         }
     }
 
     fn describe(self, unit: &str) -> String {
-        let counted = format!("{}/{} seeds", self.reached, self.seeds);
+        let mut counted = format!("{}/{} seeds", self.reached, self.seeds);
+        if self.below_range > 0 {
+            let _ = write!(counted, "; {} below range", self.below_range);
+        }
         match self.range {
             Some((a, b)) => format!("{}–{}{unit} ({counted})", sig(a), sig(b)),
             None => format!("– ({counted})"),
@@ -838,6 +849,8 @@ pub fn regime_map_svg(
         chart
             .configure_mesh()
             .disable_y_mesh()
+            // Rows are labelled by name only: no tick marks between them.
+            .set_tick_mark_size(LabelAreaPosition::Left, 0)
             .x_desc("Δ = incident kinetic energy / bond energy (eq 67)")
             .y_desc("liquid content")
             .y_labels(10 * rows.len().max(1) + 1)
@@ -1215,6 +1228,12 @@ mod tests {
             Crossing::Unordered
         );
         assert_eq!(Crossing::find(&[], &[], 3.0), Crossing::NoData);
+        let seeds = PerSeed::of(&[c, Crossing::At(1.5), Crossing::At(1.25)]);
+        assert_eq!((seeds.reached, seeds.below_range, seeds.seeds), (2, 1, 3));
+        assert_eq!(
+            seeds.describe(" m/s"),
+            "1.25–1.5 m/s (2/3 seeds; 1 below range)"
+        );
     }
 
     /// Thesis dry column of Table 4:1 (golden/table_4_1_fragmented.csv): 0.5 m/s "1" with no
