@@ -335,26 +335,48 @@ impl Crossing {
         }
     }
 
-    /// Human text: the value, or why there is none (x in `unit`).
-    pub fn describe(self, unit: &str) -> String {
+    /// Human text: the value, or why there is none.
+    pub fn describe(self, axis: Axis) -> String {
         match self {
-            Crossing::At(x) => format!("{}{unit}", sig(x)),
+            Crossing::At(x) => axis.value(x),
             Crossing::BelowRange { percent, x } => {
-                format!(
-                    "below range ({} % already at {}{unit})",
-                    sig(percent),
-                    sig(x)
-                )
+                format!("below range ({} % already at {})", sig(percent), axis.at(x))
             }
             Crossing::NotReached { max_percent, x } => {
-                format!(
-                    "not reached (max {} % at {}{unit})",
-                    sig(max_percent),
-                    sig(x)
-                )
+                format!("not reached (max {} % at {})", sig(max_percent), axis.at(x))
             }
-            Crossing::Unordered => "x not increasing: no interpolation".into(),
+            Crossing::Unordered => format!("{} not increasing: no interpolation", axis.name()),
             Crossing::NoData => "no data".into(),
+        }
+    }
+}
+
+/// The x of a border: impact velocity or Δ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    Velocity,
+    Delta,
+}
+
+impl Axis {
+    fn name(self) -> &'static str {
+        match self {
+            Axis::Velocity => "velocity",
+            Axis::Delta => "Δ",
+        }
+    }
+    /// "1.5 m/s" or "294.2".
+    fn value(self, x: f64) -> String {
+        match self {
+            Axis::Velocity => format!("{} m/s", sig(x)),
+            Axis::Delta => sig(x),
+        }
+    }
+    /// "1.5 m/s" or "Δ = 294.2".
+    fn at(self, x: f64) -> String {
+        match self {
+            Axis::Velocity => self.value(x),
+            Axis::Delta => format!("Δ = {}", sig(x)),
         }
     }
 }
@@ -398,13 +420,16 @@ impl PerSeed {
         }
     }
 
-    fn describe(self, unit: &str) -> String {
+    fn describe(self, axis: Axis) -> String {
         let mut counted = format!("{}/{} seeds", self.reached, self.seeds);
         if self.below_range > 0 {
             let _ = write!(counted, "; {} below range", self.below_range);
         }
         match self.range {
-            Some((a, b)) => format!("{}–{}{unit} ({counted})", sig(a), sig(b)),
+            Some((a, b)) if axis == Axis::Velocity => {
+                format!("{}–{} m/s ({counted})", sig(a), sig(b))
+            }
+            Some((a, b)) => format!("{}–{} ({counted})", sig(a), sig(b)),
             None => format!("– ({counted})"),
         }
     }
@@ -535,7 +560,7 @@ pub fn borders_csv(borders: &[Border], command: &str) -> String {
     let num = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for b in borders {
         let (ts, tv, tn) = match b.thesis_velocity {
-            Some(t) => (t.status(), num(t.value()), t.describe(" m/s")),
+            Some(t) => (t.status(), num(t.value()), t.describe(Axis::Velocity)),
             None => ("not_in_thesis", String::new(), String::new()),
         };
         let _ = writeln!(
@@ -545,7 +570,7 @@ pub fn borders_csv(borders: &[Border], command: &str) -> String {
             b.level,
             num(b.velocity.value()),
             b.velocity.status(),
-            b.velocity.describe(" m/s"),
+            b.velocity.describe(Axis::Velocity),
             num(b.velocity_per_seed.range.map(|r| r.0)),
             num(b.velocity_per_seed.range.map(|r| r.1)),
             b.velocity_per_seed.reached,
@@ -585,8 +610,8 @@ pub fn borders_md(borders: &[Border], command: &str) -> String {
             out,
             "| {} | {} | {} | {} |",
             liquid_label(b.liquid_content),
-            b.velocity.describe(" m/s"),
-            b.velocity_per_seed.describe(" m/s"),
+            b.velocity.describe(Axis::Velocity),
+            b.velocity_per_seed.describe(Axis::Velocity),
             thesis_text(b),
         );
     }
@@ -600,10 +625,10 @@ pub fn borders_md(borders: &[Border], command: &str) -> String {
             "| {} | {} % | {} | {} | {} | {} | {} |",
             liquid_label(b.liquid_content),
             b.level,
-            b.velocity.describe(" m/s"),
-            b.velocity_per_seed.describe(" m/s"),
-            b.delta.describe(""),
-            b.delta_per_seed.describe(""),
+            b.velocity.describe(Axis::Velocity),
+            b.velocity_per_seed.describe(Axis::Velocity),
+            b.delta.describe(Axis::Delta),
+            b.delta_per_seed.describe(Axis::Delta),
             thesis_text(b),
         );
     }
@@ -612,7 +637,7 @@ pub fn borders_md(borders: &[Border], command: &str) -> String {
 
 fn thesis_text(b: &Border) -> String {
     b.thesis_velocity
-        .map_or("not in the thesis".into(), |t| t.describe(" m/s"))
+        .map_or("not in the thesis".into(), |t| t.describe(Axis::Velocity))
 }
 
 // ---------------------------------------------------------------- plots
@@ -628,6 +653,10 @@ fn colour(k: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
+fn font(size: u32) -> TextStyle<'static> {
+    ("sans-serif", size).into_font().color(&BLACK)
+}
+
 /// "dry (n = 3)" or "dry (n = 1–3)": the seeds behind a series.
 fn series_label(liquid: f64, ns: &[usize]) -> String {
     let (lo, hi) = (
@@ -639,7 +668,8 @@ fn series_label(liquid: f64, ns: &[usize]) -> String {
     } else {
         format!("{lo}–{hi}")
     };
-    format!("{} (n = {n})", liquid_label(liquid))
+    let seeds = if hi == 1 { "seed" } else { "seeds" };
+    format!("{} (n = {n} {seeds})", liquid_label(liquid))
 }
 
 /// (lower, upper) with a margin; a flat or empty range is widened.
@@ -654,27 +684,76 @@ fn padded(values: impl Iterator<Item = f64>, fraction: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Title on top, `footer` (the command and the error-bar note) at the bottom; returns the
-/// area between.
-fn framed<'a>(root: &Area<'a>, title: &str, footer: &str) -> Result<Area<'a>, String> {
+/// How a key entry is drawn.
+#[derive(Debug, Clone, Copy)]
+enum Mark {
+    /// A line with the mean dot of an error bar.
+    LineDot,
+    /// A dashed line with a cross (a border).
+    DashedCross,
+    /// A filled square (a regime).
+    Square,
+}
+
+/// The key, drawn beside the charts so that it hides no data.
+fn draw_key(area: &Area, entries: &[(String, RGBColor, Mark)]) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+    area.draw_text("key", &font(13), (8, 8)).map_err(err)?;
+    for (k, (label, c, mark)) in entries.iter().enumerate() {
+        let y = 34 + 20 * k as i32;
+        let line = c.stroke_width(2);
+        match mark {
+            Mark::LineDot => {
+                area.draw(&PathElement::new(vec![(8, y), (32, y)], line))
+                    .map_err(err)?;
+                area.draw(&Rectangle::new([(17, y - 3), (23, y + 3)], c.filled()))
+                    .map_err(err)?;
+            }
+            Mark::DashedCross => {
+                for x in [8, 16, 24] {
+                    area.draw(&PathElement::new(vec![(x, y), (x + 5, y)], line))
+                        .map_err(err)?;
+                }
+            }
+            Mark::Square => {
+                area.draw(&Rectangle::new([(14, y - 6), (26, y + 6)], c.filled()))
+                    .map_err(err)?;
+            }
+        }
+        area.draw_text(label, &font(12), (40, y - 6)).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Title on top, `footer` lines (the note and the command) at the bottom, the key on the
+/// right (`key_width` px); returns the area left for the charts.
+fn framed<'a>(
+    root: &Area<'a>,
+    title: &str,
+    footer: &[String],
+    key: &[(String, RGBColor, Mark)],
+    key_width: u32,
+) -> Result<Area<'a>, String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let body = root
         .titled(title, ("sans-serif", 20))
         .map_err(|e| e.to_string())?;
-    let height = body.dim_in_pixel().1 as i32;
-    let (body, foot) = body.split_vertically(height - 24);
-    foot.draw_text(
-        footer,
-        &("sans-serif", 12).into_font().color(&BLACK),
-        (10, 4),
-    )
-    .map_err(|e| e.to_string())?;
-    Ok(body)
+    let (width, height) = body.dim_in_pixel();
+    let (body, foot) = body.split_vertically(height as i32 - 18 * footer.len() as i32 - 6);
+    for (k, line) in footer.iter().enumerate() {
+        foot.draw_text(line, &font(12), (10, 3 + 18 * k as i32))
+            .map_err(|e| e.to_string())?;
+    }
+    let (charts, key_area) = body.split_horizontally(width as i32 - key_width as i32);
+    draw_key(&key_area, key)?;
+    Ok(charts)
 }
 
-/// One panel of Fig 4:5/4:6: `q` against velocity, one series per liquid content.
-fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<(), String> {
-    let series: Vec<(f64, Vec<(f64, SeedStats)>)> = liquid_contents(runs)
+/// Per liquid content: (liquid content, [(velocity, stats of `q`)]).
+type VelocitySeries = Vec<(f64, Vec<(f64, SeedStats)>)>;
+
+fn velocity_series(runs: &[CollectedRun], q: &Quantity) -> VelocitySeries {
+    liquid_contents(runs)
         .into_iter()
         .map(|l| {
             let pts = conditions_of(runs, l)
@@ -683,7 +762,13 @@ fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<()
                 .collect();
             (l, pts)
         })
-        .collect();
+        .collect()
+}
+
+/// One panel of Fig 4:5/4:6: `q` against velocity, one series per liquid content (colour k
+/// for the k-th liquid content of the runs).
+fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<(), String> {
+    let series = velocity_series(runs, q);
     let all = || series.iter().flat_map(|(_, p)| p.iter());
     let (x0, x1) = padded(all().map(|p| p.0), 0.06);
     let (y0, y1) = padded(all().flat_map(|p| [p.1.min, p.1.max]), 0.08);
@@ -699,17 +784,14 @@ fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<()
         .y_desc(q.label)
         .draw()
         .map_err(|e| e.to_string())?;
-    for (k, (liquid, pts)) in series.iter().enumerate() {
+    for (k, (_, pts)) in series.iter().enumerate() {
         let c = colour(k);
-        let ns: Vec<usize> = pts.iter().map(|p| p.1.n).collect();
         chart
             .draw_series(LineSeries::new(
                 pts.iter().map(|(v, s)| (*v, s.mean)),
                 c.stroke_width(2),
             ))
-            .map_err(|e| e.to_string())?
-            .label(series_label(*liquid, &ns))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+            .map_err(|e| e.to_string())?;
         // The error bar's centre dot (radius 4 px) is the mean marker.
         chart
             .draw_series(pts.iter().map(|(v, s)| {
@@ -717,14 +799,6 @@ fn velocity_panel(area: &Area, runs: &[CollectedRun], q: &Quantity) -> Result<()
             }))
             .map_err(|e| e.to_string())?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(|e| e.to_string())?;
     Ok(())
 }
 
@@ -735,12 +809,32 @@ pub fn velocity_figure_svg(
     quantities: &[Quantity],
     command: &str,
 ) -> Result<String, String> {
+    let key: Vec<(String, RGBColor, Mark)> = liquid_contents(runs)
+        .iter()
+        .enumerate()
+        .map(|(k, &l)| {
+            let ns: Vec<usize> = quantities
+                .iter()
+                .flat_map(|q| {
+                    conditions_of(runs, l)
+                        .iter()
+                        .filter_map(|c| c.stats(q))
+                        .collect::<Vec<_>>()
+                })
+                .map(|s| s.n)
+                .collect();
+            (series_label(l, &ns), colour(k), Mark::LineDot)
+        })
+        .collect();
+    let footer = [
+        format!("{ERROR_BAR_NOTE}; n = seeds per condition."),
+        format!("Made by: {command}"),
+    ];
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1100, 480)).into_drawing_area();
-        let footer = format!("{ERROR_BAR_NOTE}. Made by: {command}");
-        let body = framed(&root, title, &footer)?;
-        for (area, q) in body
+        let root = SVGBackend::with_string(&mut svg, (1250, 500)).into_drawing_area();
+        let charts = framed(&root, title, &footer, &key, 170)?;
+        for (area, q) in charts
             .split_evenly((1, quantities.len()))
             .iter()
             .zip(quantities)
@@ -766,13 +860,20 @@ const REGIMES: [(Regime, &str); 4] = [
     (Regime::MinorDeformation, "minor deformation (< 3 %)"),
     (
         Regime::MajorDeformationMinorFragmentation,
-        "major deformation, minor fragmentation (3–20 %)",
+        "major deformation, minor fragm. (3–20 %)",
     ),
     (
         Regime::MajorDeformationMajorFragmentation,
-        "major deformation, major fragmentation (20–50 %)",
+        "major deformation, major fragm. (20–50 %)",
     ),
     (Regime::Disintegration, "disintegration (> 50 %)"),
+];
+
+/// Colours of the 3, 20 and 50 % borders.
+const BORDER_COLOURS: [RGBColor; 3] = [
+    RGBColor(0, 140, 70),
+    RGBColor(120, 60, 200),
+    RGBColor(0, 0, 0),
 ];
 
 /// A map marker: (mean Δ, row, velocity, regime of the mean total fragmentation).
@@ -796,14 +897,8 @@ fn map_points(runs: &[CollectedRun], rows: &[f64]) -> Vec<MapPoint> {
         .collect()
 }
 
-/// Fig 4:7, the regime map, as an SVG string.
-pub fn regime_map_svg(
-    runs: &[CollectedRun],
-    borders: &[Border],
-    command: &str,
-) -> Result<String, String> {
-    let rows = liquid_contents(runs);
-    let points = map_points(runs, &rows);
+/// The Δ range of the map: every marker and border, with a factor 2 of margin.
+fn map_x_range(points: &[MapPoint], borders: &[Border]) -> (f64, f64) {
     let border_x = borders.iter().flat_map(|b| {
         let r = b.delta_per_seed.range.map(|(a, z)| [a, z]);
         b.delta.value().into_iter().chain(r.into_iter().flatten())
@@ -812,28 +907,61 @@ pub fn regime_map_svg(
         .iter()
         .map(|p| p.0)
         .chain(border_x)
-        .filter(|x| *x > 0.0)
+        .filter(|x| *x > 0.0 && x.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-    let (x0, x1) = if lo <= hi {
+    if lo <= hi {
         (lo / 2.0, hi * 2.0)
     } else {
         (0.1, 10.0)
-    };
+    }
+}
+
+fn map_key() -> Vec<(String, RGBColor, Mark)> {
+    let regimes = REGIMES
+        .iter()
+        .map(|(r, name)| (name.to_string(), regime_colour(*r), Mark::Square));
+    let borders = BORDER_LEVELS
+        .iter()
+        .zip(BORDER_COLOURS)
+        .map(|(level, c)| (format!("{level} % border"), c, Mark::DashedCross));
+    regimes.chain(borders).collect()
+}
+
+/// Fig 4:7, the regime map, as an SVG string.
+pub fn regime_map_svg(
+    runs: &[CollectedRun],
+    borders: &[Border],
+    command: &str,
+) -> Result<String, String> {
+    let rows = liquid_contents(runs);
+    let points = map_points(runs, &rows);
+    let (x0, x1) = map_x_range(&points, borders);
+    let footer = [
+        "Marker: mean Δ over seeds, coloured by the regime of the mean total fragmentation, \
+         labelled with the impact velocity [m/s]."
+            .to_string(),
+        "Border: mean-curve interpolation over Δ (cross, joined across liquid contents); bar: \
+         min–max of the per-seed borders."
+            .to_string(),
+        format!("Made by: {command}"),
+    ];
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 200 + 90 * rows.len() as u32))
-            .into_drawing_area();
-        let footer = format!(
-            "marker: mean Δ, coloured by the regime of the mean total fragmentation, labelled with \
-             the velocity [m/s]; border bars: min–max of per-seed borders. Made by: {command}"
-        );
-        let body = framed(&root, "Fig 4:7 (capdem): regime map", &footer)?;
+        let height = 260 + 80 * rows.len() as u32;
+        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
+        let body = framed(
+            &root,
+            "Fig 4:7 (capdem): regime map",
+            &footer,
+            &map_key(),
+            290,
+        )?;
         let mut chart = ChartBuilder::on(&body)
             .margin(12)
             .x_label_area_size(40)
-            .y_label_area_size(90)
+            .y_label_area_size(70)
             .build_cartesian_2d((x0..x1).log_scale(), -0.6..(rows.len() as f64 - 0.4))
             .map_err(|e| e.to_string())?;
         let labels: Vec<String> = rows.iter().map(|&l| liquid_label(l)).collect();
@@ -860,14 +988,6 @@ pub fn regime_map_svg(
             .map_err(|e| e.to_string())?;
         draw_borders(&mut chart, borders, &rows)?;
         draw_map_points(&mut chart, &points)?;
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 11))
-            .draw()
-            .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
@@ -883,24 +1003,18 @@ type MapChart<'a, 'b> = ChartContext<
 >;
 
 fn draw_map_points(chart: &mut MapChart, points: &[MapPoint]) -> Result<(), String> {
-    for (regime, name) in REGIMES {
-        let c = regime_colour(regime);
-        chart
-            .draw_series(
-                points
-                    .iter()
-                    .filter(|p| p.3 == regime)
-                    .map(|p| Circle::new((p.0, p.1), 6, c.filled())),
-            )
-            .map_err(|e| e.to_string())?
-            .label(name)
-            .legend(move |(x, y)| Rectangle::new([(x + 4, y - 5), (x + 14, y + 5)], c.filled()));
-    }
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|p| Circle::new((p.0, p.1), 6, regime_colour(p.3).filled())),
+        )
+        .map_err(|e| e.to_string())?;
     chart
         .draw_series(points.iter().map(|p| {
             Text::new(
                 format!("{}", p.2),
-                (p.0, p.1 + 0.12),
+                (p.0, p.1 + 0.15),
                 ("sans-serif", 11).into_font(),
             )
         }))
@@ -908,11 +1022,10 @@ fn draw_map_points(chart: &mut MapChart, points: &[MapPoint]) -> Result<(), Stri
     Ok(())
 }
 
-/// The borders over Δ, one line per level through the liquid-content rows, and the per-seed
-/// ranges as horizontal bars.
+/// The borders over Δ, one dashed line per level through the liquid-content rows, and the
+/// per-seed ranges as horizontal bars.
 fn draw_borders(chart: &mut MapChart, borders: &[Border], rows: &[f64]) -> Result<(), String> {
-    for (k, level) in BORDER_LEVELS.iter().enumerate() {
-        let c = colour(k + 5);
+    for (level, c) in BORDER_LEVELS.iter().zip(BORDER_COLOURS) {
         let mine: Vec<(usize, &Border)> = borders
             .iter()
             .filter(|b| b.level == *level)
@@ -924,19 +1037,17 @@ fn draw_borders(chart: &mut MapChart, borders: &[Border], rows: &[f64]) -> Resul
             .collect();
         chart
             .draw_series(DashedLineSeries::new(line.clone(), 8, 4, c.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label(format!("{level} % border (mean curve)"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+            .map_err(|e| e.to_string())?;
         chart
             .draw_series(line.iter().map(|&p| Cross::new(p, 5, c.stroke_width(2))))
             .map_err(|e| e.to_string())?;
         for (row, b) in &mine {
             if let Some((a, z)) = b.delta_per_seed.range {
-                let y = *row as f64;
+                let y = *row as f64 - 0.1;
                 let bar = [
                     vec![(a, y), (z, y)],
-                    vec![(a, y - 0.08), (a, y + 0.08)],
-                    vec![(z, y - 0.08), (z, y + 0.08)],
+                    vec![(a, y - 0.06), (a, y + 0.06)],
+                    vec![(z, y - 0.06), (z, y + 0.06)],
                 ];
                 chart
                     .draw_series(
@@ -1206,7 +1317,7 @@ mod tests {
             }
         );
         assert_eq!(
-            fifty.velocity.describe(" m/s"),
+            fifty.velocity.describe(Axis::Velocity),
             "not reached (max 40 % at 3 m/s)"
         );
         assert_eq!(fifty.velocity_per_seed.range, Some((3.0, 3.0)));
@@ -1231,7 +1342,7 @@ mod tests {
         let seeds = PerSeed::of(&[c, Crossing::At(1.5), Crossing::At(1.25)]);
         assert_eq!((seeds.reached, seeds.below_range, seeds.seeds), (2, 1, 3));
         assert_eq!(
-            seeds.describe(" m/s"),
+            seeds.describe(Axis::Velocity),
             "1.25–1.5 m/s (2/3 seeds; 1 below range)"
         );
     }
@@ -1305,7 +1416,7 @@ mod tests {
             let svg = read(fig);
             assert_eq!(svg.matches("<circle").count(), 2 * 5, "{fig}");
             assert!(
-                svg.contains("dry (n = 2)") && svg.contains("0.1 % (n = 1)"),
+                svg.contains("dry (n = 2 seeds)") && svg.contains("0.1 % (n = 1 seed)"),
                 "{fig}"
             );
             assert!(svg.contains("capdem test figures"), "{fig}");
