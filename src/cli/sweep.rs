@@ -1,5 +1,5 @@
-//! `capdem sweep plan|run|collect`: the regime-map sweep, resumable and shardable
-//! (see [`crate::sweep`]).
+//! `capdem sweep plan|run|collect|figures`: the regime-map sweep, resumable and shardable
+//! (see [`crate::sweep`]), and its figures ([`crate::sweep::figures`]).
 
 use crate::error::{InputError, check};
 use crate::io::atomic::write_atomic;

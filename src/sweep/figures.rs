@@ -1259,6 +1259,14 @@ mod tests {
     }
 
     #[test]
+    fn liquid_labels_are_percentages_without_float_noise() {
+        assert_eq!(liquid_label(0.0), "dry");
+        assert_eq!(liquid_label(1e-4), "0.01 %");
+        assert_eq!(liquid_label(1e-3), "0.1 %");
+        assert_eq!(liquid_label(1e-2), "1 %");
+    }
+
+    #[test]
     fn conditions_group_the_seeds_of_each_velocity() {
         let runs = two_seeds();
         let conds = conditions(&runs);
