@@ -41,7 +41,7 @@ pub enum Command {
     DtStudy(dt_study::Args),
     /// One liquid bridge: exact Young–Laplace force and rupture, closed forms, maps.
     Bridge(bridge::Args),
-    /// The regime-map sweep: plan, run (resumable, --shard K/N), collect.
+    /// The regime-map sweep: plan, run (resumable, --shard K/N), collect, figures.
     Sweep(sweep::Args),
     /// Regenerates the paper: verification, golden tables, Young–Laplace maps, impact sweep.
     Reproduce(reproduce::Args),

@@ -112,7 +112,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     write_collected(&dir, &plan)?;
     let _ = writeln!(
         index,
-        "| impact sweep, {} runs of {} particles, Tables 4:1/4:2 | sweep/tables_4_1_4_2.md, sweep/results.csv | {:.1} |",
+        "| impact sweep, {} runs of {} particles, Tables 4:1/4:2, Figs 4:5–4:7, regime borders | sweep/tables_4_1_4_2.md, sweep/results.csv, sweep/fig_4_5.svg, sweep/fig_4_6.svg, sweep/fig_4_7.svg, sweep/regime_borders.md | {:.1} |",
         plan.cases.len(),
         plan.particles,
         t.elapsed().as_secs_f64()
