@@ -32,6 +32,8 @@ pub struct WetSettings {
     pub time_step: Option<f64>,
     pub rest: RestCriterion,
     pub max_time: f64,
+    /// Liquid viscosity μ [Pa·s]; `None`: the dry file's (Table 3:1: 0.1).
+    pub viscosity: Option<f64>,
 }
 
 impl WetSettings {
@@ -41,6 +43,7 @@ impl WetSettings {
             time_step: None,
             rest: RestCriterion::default(),
             max_time: 5e-3,
+            viscosity: None,
         }
     }
 }
@@ -50,6 +53,7 @@ pub fn wet_simulation(
     dry: &AgglomerateFile,
     liquid_content: f64,
     time_step: Option<f64>,
+    viscosity: Option<f64>,
 ) -> Result<Simulation, InputError> {
     check("--liquid-content", liquid_content, "(0, 0.1]", |x| {
         x > 0.0 && x <= 0.1
@@ -68,6 +72,10 @@ pub fn wet_simulation(
     }
     let mut config = SimConfig::new(LawKind::WetHertzBridge, dry.time_step);
     config.materials = dry.materials.clone();
+    if let Some(mu) = viscosity {
+        config.materials.liquid.viscosity =
+            check("--viscosity", mu, "[0, inf) Pa s", |v| v >= 0.0)?;
+    }
     let mut sim = Simulation::new(config, particles)?;
     sim.set_liquid_content(liquid_content)?;
     let dt = match time_step {
@@ -84,7 +92,12 @@ pub fn wet(
     settings: &WetSettings,
     progress: impl FnMut(f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
-    let mut sim = wet_simulation(dry, settings.liquid_content, settings.time_step)?;
+    let mut sim = wet_simulation(
+        dry,
+        settings.liquid_content,
+        settings.time_step,
+        settings.viscosity,
+    )?;
     let report: StageReport = run_to_rest(
         &mut sim,
         "wetting",

@@ -23,6 +23,9 @@ pub struct Args {
     /// Time step [s]; default half the engine's stability estimate (viscous term).
     #[arg(long, allow_hyphen_values = true)]
     pub time_step: Option<f64>,
+    /// Liquid viscosity [Pa·s] (default: Table 3:1's 100 mPa·s, as printed; water is 1e-3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub viscosity: Option<f64>,
     /// Cap on simulated time [s].
     #[arg(long, default_value_t = 5e-3)]
     pub max_time: f64,
@@ -37,6 +40,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let settings = WetSettings {
         time_step: args.time_step,
         max_time: args.max_time,
+        viscosity: args.viscosity,
         ..WetSettings::new(args.liquid_content)
     };
     let bar = crate::cli::form::spinner();
