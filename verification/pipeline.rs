@@ -388,3 +388,16 @@ fn committed_agglomerates_load() {
         assert!(!agg.state.particles.is_empty(), "{}", path.display());
     }
 }
+
+/// `capdem wet --viscosity` reaches the wet file (an impact reads its materials from it).
+#[test]
+fn wet_viscosity_override_is_kept_in_the_file() {
+    let settings = WetSettings {
+        viscosity: Some(1e-3),
+        max_time: 1e-5,
+        ..WetSettings::new(0.001)
+    };
+    let file = wet(dry(), &settings, |_, _| {}).unwrap();
+    assert_eq!(file.materials.liquid.viscosity, 1e-3);
+    assert_eq!(wet_one().materials.liquid.viscosity, 0.1);
+}

@@ -117,6 +117,8 @@ pub fn wet(
         time_step: sim.time_step(),
         stages,
         state: sim.state(),
+        // The wet scene's materials (a --viscosity override included).
+        materials: sim.config().materials.clone(),
         ..dry.clone()
     })
 }
