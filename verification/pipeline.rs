@@ -302,6 +302,24 @@ fn dry_and_wet_impacts_make_physical_sense() {
     assert!(wet_fast.fragmented_particles < dry_runs[2].fragmented_particles);
 }
 
+/// `capdem analyse FILE --json --output JSON` with the thesis's DBSCAN settings.
+fn analyse_to_json(file: &std::path::Path, json: &std::path::Path) {
+    let args = capdem::cli::analyse::Args {
+        dump: file.to_path_buf(),
+        json: true,
+        model: None,
+        neighbour_radius: capdem::analysis::THESIS_NEIGHBOUR_RADIUS,
+        min_points: capdem::analysis::THESIS_MIN_POINTS,
+        frame: None,
+        initial: None,
+        output: Some(json.to_path_buf()),
+        vtk: None,
+        picture: None,
+        labelled_dump: None,
+    };
+    capdem::cli::analyse::run(args).unwrap();
+}
+
 /// `capdem analyse` on an impact checkpoint gives the summary of the live run at that moment.
 #[test]
 fn analyse_accepts_checkpoints() {
@@ -310,20 +328,7 @@ fn analyse_accepts_checkpoints() {
     let path = tmp("analyse.ck");
     imp.save_checkpoint(&path).unwrap();
     let json = tmp("analyse.json");
-    let args = capdem::cli::analyse::Args {
-        dump: path.clone(),
-        json: true,
-        model: None,
-        neighbour_radius: capdem::analysis::THESIS_NEIGHBOUR_RADIUS,
-        min_points: capdem::analysis::THESIS_MIN_POINTS,
-        frame: None,
-        initial: None,
-        output: Some(json.clone()),
-        vtk: None,
-        picture: None,
-        labelled_dump: None,
-    };
-    capdem::cli::analyse::run(args).unwrap();
+    analyse_to_json(&path, &json);
     let text = std::fs::read_to_string(&json).unwrap();
     let (live, _, _) = imp.analyse_now();
     // Compared as written text: serde_json (without float_roundtrip) may parse a float 1 ulp off.
@@ -334,20 +339,7 @@ fn analyse_accepts_checkpoints() {
     // An agglomerate file: its own bonds are the initial ones, nothing broken, nothing on a wall.
     let apath = tmp("analyse_agg.ck");
     checkpoint::save(&apath, dry()).unwrap();
-    let args = capdem::cli::analyse::Args {
-        dump: apath,
-        json: true,
-        model: None,
-        neighbour_radius: capdem::analysis::THESIS_NEIGHBOUR_RADIUS,
-        min_points: capdem::analysis::THESIS_MIN_POINTS,
-        frame: None,
-        initial: None,
-        output: Some(json.clone()),
-        vtk: None,
-        picture: None,
-        labelled_dump: None,
-    };
-    capdem::cli::analyse::run(args).unwrap();
+    analyse_to_json(&apath, &json);
     let s: Summary = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(
         s.bond_counts.bonds,

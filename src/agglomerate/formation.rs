@@ -476,16 +476,11 @@ pub fn form(
     });
     sim.evaluate_forces(false);
     let mut stages = Vec::new();
-    for name in ["compaction", "release"] {
+    for (name, watched) in [("compaction", Watched::All), ("release", Watched::Bonded)] {
         if name == "release" {
             sim.set_external_force(ExternalForce::None);
             sim.evaluate_forces(false);
         }
-        let watched = if name == "compaction" {
-            Watched::All
-        } else {
-            Watched::Bonded
-        };
         let report = run_to_rest(
             &mut sim,
             name,

@@ -144,6 +144,7 @@ pub(crate) struct ImplicitSolver {
     pub solves: u64,
     /// Conjugate-gradient iterations so far (iterative solve).
     pub iterations: u64,
+    cg: CgBuffers,
 }
 
 impl ImplicitSolver {
@@ -316,60 +317,93 @@ impl ImplicitSolver {
             return true;
         }
         self.index_members(force.len(), dampers);
+        // The vectors are reused from step to step (this runs every step).
+        let mut cg = std::mem::take(&mut self.cg);
+        let outcome = self.conjugate_gradients(&mut cg, force, mass, dampers, dt, guess);
+        self.cg = cg;
+        match outcome {
+            Some(iterations) => {
+                self.iterations += iterations;
+                self.solves += 1;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The iteration of [`Self::apply_iterative`] over the indexed members; the number of
+    /// iterations, `None` on failure.
+    fn conjugate_gradients(
+        &self,
+        cg: &mut CgBuffers,
+        force: &mut [Vec3],
+        mass: &[f64],
+        dampers: &[Damper],
+        dt: f64,
+        guess: &[Vec3],
+    ) -> Option<u64> {
         let n = self.members.len();
-        // Block-Jacobi preconditioner: the inverse of each body's 3×3 diagonal block.
-        let mut blocks: Vec<nalgebra::Matrix3<f64>> = self
-            .members
-            .iter()
-            .map(|&p| nalgebra::Matrix3::identity() * mass[p as usize])
-            .collect();
+        let CgBuffers {
+            inverse,
+            b,
+            x,
+            ax,
+            r,
+            z,
+            p,
+        } = cg;
+        // Block-Jacobi preconditioner: each body's 3×3 diagonal block, then inverted.
+        inverse.clear();
+        inverse.extend(
+            self.members
+                .iter()
+                .map(|&q| nalgebra::Matrix3::identity() * mass[q as usize]),
+        );
         for d in dampers {
             let nn = dt * d.c * d.normal * d.normal.transpose();
-            blocks[self.local[d.i as usize] as usize] += nn;
+            inverse[self.local[d.i as usize] as usize] += nn;
             if let Some(j) = d.j {
-                blocks[self.local[j as usize] as usize] += nn;
+                inverse[self.local[j as usize] as usize] += nn;
             }
         }
-        let mut inverse = Vec::with_capacity(n);
-        for b in &blocks {
-            match b.cholesky() {
-                Some(c) => inverse.push(c.inverse()),
-                None => return false,
-            }
+        for block in inverse.iter_mut() {
+            *block = block.cholesky()?.inverse();
         }
-        let b: Vec<Vec3> = self
-            .members
-            .iter()
-            .map(|&p| dt * force[p as usize])
-            .collect();
+        b.clear();
+        b.extend(self.members.iter().map(|&q| dt * force[q as usize]));
         let b_norm = b.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
         if b_norm == 0.0 {
-            return true;
+            return Some(0);
         }
-        let start = |l: usize| {
-            let p = self.members[l] as usize;
-            match guess.get(p) {
-                Some(g) => dt * g / mass[p],
-                None => b[l] / mass[p],
+        x.clear();
+        x.extend((0..n).map(|l| {
+            let q = self.members[l] as usize;
+            match guess.get(q) {
+                Some(g) => dt * g / mass[q],
+                None => b[l] / mass[q],
             }
-        };
-        let mut x: Vec<Vec3> = (0..n).map(start).collect();
-        let mut ax = vec![Vec3::zeros(); n];
-        self.multiply(mass, dampers, dt, &x, &mut ax);
-        let mut r: Vec<Vec3> = (0..n).map(|l| b[l] - ax[l]).collect();
-        let mut z: Vec<Vec3> = (0..n).map(|l| inverse[l] * r[l]).collect();
-        let mut p = z.clone();
+        }));
+        ax.resize(n, Vec3::zeros());
+        self.multiply(mass, dampers, dt, x, ax);
+        r.clear();
+        r.extend((0..n).map(|l| b[l] - ax[l]));
+        z.clear();
+        z.extend((0..n).map(|l| inverse[l] * r[l]));
+        p.clear();
+        p.extend_from_slice(z);
         let mut rz: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
-        let mut converged = false;
-        for _ in 0..CG_MAX_ITERATIONS {
+        let mut iterations = 0;
+        loop {
             if r.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt() <= CG_TOLERANCE * b_norm {
-                converged = true;
                 break;
             }
-            self.multiply(mass, dampers, dt, &p, &mut ax);
+            if iterations == CG_MAX_ITERATIONS as u64 {
+                return None;
+            }
+            self.multiply(mass, dampers, dt, p, ax);
             let pap: f64 = (0..n).map(|l| p[l].dot(&ax[l])).sum();
             if pap <= 0.0 {
-                return false;
+                return None;
             }
             let alpha = rz / pap;
             for l in 0..n {
@@ -383,18 +417,26 @@ impl ImplicitSolver {
             for l in 0..n {
                 p[l] = z[l] + beta * p[l];
             }
-            self.iterations += 1;
+            iterations += 1;
         }
-        if !converged {
-            return false;
-        }
-        self.solves += 1;
-
         for (l, &q) in self.members.iter().enumerate() {
             force[q as usize] = x[l] * (mass[q as usize] / dt);
         }
-        true
+        Some(iterations)
     }
+}
+
+/// Vectors of the conjugate-gradient solve, by member (kept between steps).
+#[derive(Debug, Clone, Default)]
+struct CgBuffers {
+    /// Inverse of each member's 3×3 diagonal block of M + dt C.
+    inverse: Vec<nalgebra::Matrix3<f64>>,
+    b: Vec<Vec3>,
+    x: Vec<Vec3>,
+    ax: Vec<Vec3>,
+    r: Vec<Vec3>,
+    z: Vec<Vec3>,
+    p: Vec<Vec3>,
 }
 
 /// Relative residual at which [`ImplicitSolver::apply_iterative`] stops: the velocity
