@@ -202,8 +202,18 @@ fn characterisation_of_a_simple_cubic_block_by_hand() {
 }
 
 /// Runs 30 samples straight and 12 + checkpoint + resume to 30; asserts the same bits.
-fn assert_resume_is_bit_identical(agg: &AgglomerateFile, integration: ViscousIntegration) {
-    let start = || Impact::with_integration(agg, 2.0, None, None, 1e-6, integration).unwrap();
+fn assert_resume_is_bit_identical(
+    agg: &AgglomerateFile,
+    integration: ViscousIntegration,
+    cg_tolerance: Option<f64>,
+) {
+    let start = || {
+        let mut impact = Impact::with_integration(agg, 2.0, None, None, 1e-6, integration).unwrap();
+        if let Some(t) = cg_tolerance {
+            impact.set_cg_tolerance(t).unwrap();
+        }
+        impact
+    };
     let mut straight = start();
     straight.run(None, Some(30), |_| {}).unwrap();
 
@@ -215,6 +225,7 @@ fn assert_resume_is_bit_identical(agg: &AgglomerateFile, integration: ViscousInt
     assert_eq!(back, first.ck, "round trip");
     let mut resumed = Impact::resume(back).unwrap();
     assert_eq!(resumed.sim.viscous_integration(), integration);
+    assert_eq!(resumed.sim.cg_tolerance(), straight.sim.cg_tolerance());
     resumed.run(None, Some(30), |_| {}).unwrap();
     assert_eq!(resumed.sim.state(), straight.sim.state());
     assert_eq!(resumed.ck.rows, straight.ck.rows);
@@ -233,9 +244,14 @@ fn assert_resume_is_bit_identical(agg: &AgglomerateFile, integration: ViscousInt
 
 #[test]
 fn checkpoint_round_trip_and_resume_are_bit_identical() {
-    assert_resume_is_bit_identical(dry(), ViscousIntegration::Explicit);
-    // The viscous treatment travels in the checkpoint's settings.
-    assert_resume_is_bit_identical(wet_one(), ViscousIntegration::ImplicitGlobalIterative);
+    assert_resume_is_bit_identical(dry(), ViscousIntegration::Explicit, None);
+    // The viscous treatment and a non-default CG tolerance travel in the checkpoint's
+    // settings (a resume at the default 1e-10 would not be bit-identical to 1e-4).
+    assert_resume_is_bit_identical(
+        wet_one(),
+        ViscousIntegration::ImplicitGlobalIterative,
+        Some(1e-4),
+    );
 
     // The agglomerate file too.
     let apath = tmp("agg.ck");
@@ -392,4 +408,30 @@ fn wet_viscosity_override_is_kept_in_the_file() {
     let file = wet(dry(), &settings, |_, _| {}).unwrap();
     assert_eq!(file.materials.liquid.viscosity, 1e-3);
     assert_eq!(wet_one().materials.liquid.viscosity, 0.1);
+}
+
+/// Wetting with the implicit viscous treatment takes the Hertz-limited step (the viscous
+/// one is ≈ 0.7 ns for 11 µm at 0.1 Pa·s), reaches rest, and keeps every bridge the explicit
+/// wetting keeps: wetting puts a bridge on each touching pair and ruptures none at rest.
+#[test]
+fn implicit_wetting_takes_the_contact_step_and_keeps_the_bridges() {
+    let settings = WetSettings {
+        viscous_integration: ViscousIntegration::ImplicitGlobalIterative,
+        ..WetSettings::new(0.001)
+    };
+    let implicit = wet(dry(), &settings, |_, _| {}).unwrap();
+    let explicit = wet_one();
+    let (si, se) = (
+        implicit.stages.last().unwrap(),
+        explicit.stages.last().unwrap(),
+    );
+    assert!(si.at_rest && se.at_rest);
+    assert!(
+        implicit.time_step >= 5.0 * explicit.time_step,
+        "{} vs {}",
+        implicit.time_step,
+        explicit.time_step
+    );
+    assert_eq!(si.bonds, se.bonds);
+    assert_eq!(implicit.materials, explicit.materials);
 }

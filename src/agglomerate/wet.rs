@@ -11,12 +11,14 @@
 //! The viscous bridge force limits the step (spec §4: m*/c ≈ 0.7 ns for 11 µm at 0.1 Pa·s):
 //! the default is half the engine's stability estimate
 //! ([`Simulation::stable_time_step_estimate`], which holds 2m*/c and the Hertz bound), so a
-//! velocity-Verlet step stays well inside its stability region.
+//! velocity-Verlet step stays well inside its stability region. With an implicit viscous
+//! treatment ([`WetSettings::viscous_integration`]) the estimate drops the viscous term and
+//! the step is Hertz-limited (≈ 10× larger; paper/performance.md).
 
 use crate::agglomerate::formation::{AgglomerateFile, RestCriterion, StageReport, run_to_rest};
 use crate::analysis::BondKind;
 use crate::contact::LawKind;
-use crate::engine::{SimConfig, Simulation};
+use crate::engine::{SimConfig, Simulation, ViscousIntegration};
 use crate::error::{InputError, check};
 use crate::state::Vec3;
 
@@ -34,6 +36,8 @@ pub struct WetSettings {
     pub max_time: f64,
     /// Liquid viscosity μ [Pa·s]; `None`: the dry file's (Table 3:1: 0.1).
     pub viscosity: Option<f64>,
+    /// Time integration of the viscous damping while wetting (default explicit).
+    pub viscous_integration: ViscousIntegration,
 }
 
 impl WetSettings {
@@ -44,6 +48,7 @@ impl WetSettings {
             rest: RestCriterion::default(),
             max_time: 5e-3,
             viscosity: None,
+            viscous_integration: ViscousIntegration::Explicit,
         }
     }
 }
@@ -54,6 +59,7 @@ pub fn wet_simulation(
     liquid_content: f64,
     time_step: Option<f64>,
     viscosity: Option<f64>,
+    integration: ViscousIntegration,
 ) -> Result<Simulation, InputError> {
     check("--liquid-content", liquid_content, "(0, 0.1]", |x| {
         x > 0.0 && x <= 0.1
@@ -78,6 +84,7 @@ pub fn wet_simulation(
     }
     let mut sim = Simulation::new(config, particles)?;
     sim.set_liquid_content(liquid_content)?;
+    sim.set_viscous_integration(integration);
     let dt = match time_step {
         Some(dt) => check("--time-step", dt, "(0, inf) s", |x| x > 0.0)?,
         None => WET_STEP_FRACTION * sim.stable_time_step_estimate(),
@@ -97,6 +104,7 @@ pub fn wet(
         settings.liquid_content,
         settings.time_step,
         settings.viscosity,
+        settings.viscous_integration,
     )?;
     let report: StageReport = run_to_rest(
         &mut sim,

@@ -36,6 +36,10 @@ pub struct Args {
     /// limit on the default time step.
     #[arg(long, default_value = "explicit", value_parser = parse_integration)]
     pub viscous_integration: ViscousIntegration,
+    /// Relative residual of the conjugate gradients of implicit_global_iterative, (0, 1e-2]
+    /// (paper/performance/cg_tolerance_study.md measures the error against it).
+    #[arg(long, default_value_t = crate::engine::viscous::CG_TOLERANCE)]
+    pub cg_tolerance: f64,
     /// Initial gap between wall and agglomerate [m].
     #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub gap: f64,
@@ -95,6 +99,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             crate::error::check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
             imp.ck.settings.stopping.max_time = t;
         }
+        imp.set_cg_tolerance(args.cg_tolerance)?;
         imp.ck.settings.dump_every = args.dump_every;
         imp.ck.settings.checkpoint_every = args.checkpoint_every;
         imp

@@ -50,6 +50,10 @@ pub enum Action {
         /// Viscous damping integration of the wet impacts (see `capdem impact --help`).
         #[arg(long, default_value = "explicit", value_parser = crate::cli::impact::parse_integration)]
         viscous_integration: crate::engine::ViscousIntegration,
+        /// Relative residual of the conjugate gradients of implicit_global_iterative, (0, 1e-2]
+        /// (default 1e-10; see `capdem impact --help`).
+        #[arg(long)]
+        cg_tolerance: Option<f64>,
     },
     /// Runs the undone cases of one shard (K/N, 1-based; default all of them).
     Run {
@@ -93,6 +97,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             liquid_contents,
             velocities,
             viscous_integration,
+            cg_tolerance,
         } => {
             let mut plan = preset_plan(preset);
             let overridden = particles.is_some()
@@ -133,6 +138,11 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 );
             }
             plan.viscous_integration = viscous_integration;
+            if let Some(t) = cg_tolerance {
+                plan.cg_tolerance = Some(check("--cg-tolerance", t, "(0, 1e-2]", |t| {
+                    t > 0.0 && t <= 1e-2
+                })?);
+            }
             plan.save(&output)?;
             println!(
                 "{} runs planned in {}",

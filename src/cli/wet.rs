@@ -26,6 +26,10 @@ pub struct Args {
     /// Liquid viscosity [Pa·s] (default: Table 3:1's 100 mPa·s, as printed; water is 1e-3).
     #[arg(long, allow_hyphen_values = true)]
     pub viscosity: Option<f64>,
+    /// Time integration of the viscous damping while wetting (see `capdem impact --help`):
+    /// the implicit ones take the Hertz-limited step instead of the viscous one.
+    #[arg(long, default_value = "explicit", value_parser = crate::cli::impact::parse_integration)]
+    pub viscous_integration: crate::engine::ViscousIntegration,
     /// Cap on simulated time [s].
     #[arg(long, default_value_t = 5e-3)]
     pub max_time: f64,
@@ -41,6 +45,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         time_step: args.time_step,
         max_time: args.max_time,
         viscosity: args.viscosity,
+        viscous_integration: args.viscous_integration,
         ..WetSettings::new(args.liquid_content)
     };
     let bar = crate::cli::form::spinner();

@@ -228,6 +228,8 @@ pub struct Simulation {
     /// The forces of the previous pass: the conjugate gradients' warm start (they hold
     /// m Δv/dt of the last implicit solve, and are checkpointed with the state).
     previous_force: Vec<Vec3>,
+    /// Relative residual of [`ViscousIntegration::ImplicitGlobalIterative`].
+    cg_tolerance: f64,
 }
 
 /// Default speed above which a particle counts as runaway [m/s] (impacts are ≤ 5.2 m/s).
@@ -318,6 +320,7 @@ impl Simulation {
             viscous_load: Vec::new(),
             dampers: Vec::new(),
             previous_force: Vec::new(),
+            cg_tolerance: viscous::CG_TOLERANCE,
             particles,
         };
         Ok(sim)
@@ -420,6 +423,22 @@ impl Simulation {
     }
     pub fn viscous_integration(&self) -> ViscousIntegration {
         self.viscous_integration
+    }
+    /// Relative residual at which the conjugate gradients stop (default
+    /// [`viscous::CG_TOLERANCE`]; paper/performance.md measures the error against it).
+    /// Takes effect at the next force evaluation.
+    pub fn set_cg_tolerance(&mut self, tolerance: f64) -> Result<(), InputError> {
+        self.cg_tolerance = check("--cg-tolerance", tolerance, "(0, 1e-2]", |t| {
+            t > 0.0 && t <= 1e-2
+        })?;
+        Ok(())
+    }
+    pub fn cg_tolerance(&self) -> f64 {
+        self.cg_tolerance
+    }
+    /// Conjugate-gradient iterations and solves so far.
+    pub fn cg_iterations(&self) -> (u64, u64) {
+        (self.implicit.iterations, self.implicit.solves)
     }
     /// Candidate pairs of the current neighbour list.
     pub fn candidate_pairs(&self) -> usize {
@@ -725,6 +744,7 @@ impl Simulation {
             viscous_load,
             dampers,
             previous_force,
+            cg_tolerance,
             ..
         } = self;
         let integration = *viscous_integration;
@@ -976,7 +996,14 @@ impl Simulation {
             // A failed factorisation (not SPD: cannot happen for m > 0, c ≥ 0) leaves the
             // explicit forces, which the blow-up check then reports.
             if integration == ViscousIntegration::ImplicitGlobalIterative {
-                implicit.apply_iterative(force, mass, dampers, step_dt, previous_force);
+                implicit.apply_iterative(
+                    force,
+                    mass,
+                    dampers,
+                    step_dt,
+                    previous_force,
+                    *cg_tolerance,
+                );
             } else {
                 implicit.apply(force, mass, dampers, step_dt);
             }
@@ -1109,10 +1136,22 @@ impl Simulation {
             let peak = (15.0 * m_eff * v * v / (16.0 * pm.e_star * r_eff.sqrt())).powf(0.4);
             let k = 2.0 * pm.e_star * (r_eff * peak).sqrt();
             let mut c = crate::contact::restitution_damping(pm.beta, k, m_eff);
-            if self.config.law.viscous() && self.viscous_integration == ViscousIntegration::Explicit
-            {
+            if self.config.law.viscous() {
                 let liq = &self.config.materials.liquid;
-                c += 6.0 * PI * liq.viscosity * r_eff / liq.min_separation_ratio;
+                if self.viscous_integration == ViscousIntegration::Explicit {
+                    c += 6.0 * PI * liq.viscosity * r_eff / liq.min_separation_ratio;
+                }
+                // The tangential viscous term (eq 56 at H_min) is explicit under every
+                // treatment: 2 m_t/c_t with m_t = 2/7 m* (sliding with rolling). ≈ 57× the
+                // normal bound, so it binds only once the normal term is implicit.
+                let c_t = (8.0 / 15.0 * (1.0 / liq.min_separation_ratio).ln() + 0.9588)
+                    * 6.0
+                    * PI
+                    * liq.viscosity
+                    * r_eff;
+                if c_t > 0.0 {
+                    best = best.min(2.0 * (2.0 / 7.0) * m_eff / c_t);
+                }
             }
             best = best.min(contact_dt(k, c, m_eff));
         }

@@ -280,31 +280,11 @@ impl ImplicitSolver {
         }
     }
 
-    /// y = (M + dt C) x over the members (x, y by local index).
-    fn multiply(&self, mass: &[f64], dampers: &[Damper], dt: f64, x: &[Vec3], y: &mut [Vec3]) {
-        for (l, &p) in self.members.iter().enumerate() {
-            y[l] = mass[p as usize] * x[l];
-        }
-        for d in dampers {
-            let li = self.local[d.i as usize] as usize;
-            let lj = d.j.map(|j| self.local[j as usize] as usize);
-            let relative = match lj {
-                Some(lj) => x[li] - x[lj],
-                None => x[li],
-            };
-            let push = dt * d.c * d.normal.dot(&relative) * d.normal;
-            y[li] += push;
-            if let Some(lj) = lj {
-                y[lj] -= push;
-            }
-        }
-    }
-
     /// As [`Self::apply`], solved by block-Jacobi preconditioned conjugate gradients to
-    /// ‖r‖ ≤ 10⁻¹⁰ ‖dt F‖, starting from Δv = dt G/m with G = `guess` (the previous step's
-    /// forces, whose members hold m Δv/dt of the last solve; dt F/m where it is empty).
-    /// Returns false (forces untouched) without convergence in [`CG_MAX_ITERATIONS`] or on
-    /// a non-SPD block.
+    /// ‖r‖ ≤ `tolerance` ‖dt F‖ ([`CG_TOLERANCE`] by default), starting from Δv = dt G/m with
+    /// G = `guess` (the previous step's forces, whose members hold m Δv/dt of the last
+    /// solve; dt F/m where it is empty). Returns false (forces untouched) without
+    /// convergence in [`CG_MAX_ITERATIONS`] or on a non-SPD block.
     pub fn apply_iterative(
         &mut self,
         force: &mut [Vec3],
@@ -312,6 +292,7 @@ impl ImplicitSolver {
         dampers: &[Damper],
         dt: f64,
         guess: &[Vec3],
+        tolerance: f64,
     ) -> bool {
         if dampers.is_empty() || dt <= 0.0 {
             return true;
@@ -319,7 +300,7 @@ impl ImplicitSolver {
         self.index_members(force.len(), dampers);
         // The vectors are reused from step to step (this runs every step).
         let mut cg = std::mem::take(&mut self.cg);
-        let outcome = self.conjugate_gradients(&mut cg, force, mass, dampers, dt, guess);
+        let outcome = self.conjugate_gradients(&mut cg, force, mass, dampers, dt, guess, tolerance);
         self.cg = cg;
         match outcome {
             Some(iterations) => {
@@ -332,7 +313,10 @@ impl ImplicitSolver {
     }
 
     /// The iteration of [`Self::apply_iterative`] over the indexed members; the number of
-    /// iterations, `None` on failure.
+    /// iterations, `None` on failure. Each iteration is one sweep over the dampers (the
+    /// product) and one fused sweep over the members (update, preconditioner, both dot
+    /// products), summing in member order as a plain loop would.
+    #[allow(clippy::too_many_arguments)]
     fn conjugate_gradients(
         &self,
         cg: &mut CgBuffers,
@@ -341,9 +325,12 @@ impl ImplicitSolver {
         dampers: &[Damper],
         dt: f64,
         guess: &[Vec3],
+        tolerance: f64,
     ) -> Option<u64> {
         let n = self.members.len();
         let CgBuffers {
+            links,
+            member_mass,
             inverse,
             b,
             x,
@@ -352,12 +339,22 @@ impl ImplicitSolver {
             z,
             p,
         } = cg;
+        // The dampers by local index, with s = dt c: the product streams through this.
+        links.clear();
+        links.extend(dampers.iter().map(|d| Link {
+            i: self.local[d.i as usize],
+            j: d.j.map_or(u32::MAX, |j| self.local[j as usize]),
+            s: dt * d.c,
+            normal: d.normal,
+        }));
+        member_mass.clear();
+        member_mass.extend(self.members.iter().map(|&q| mass[q as usize]));
         // Block-Jacobi preconditioner: each body's 3×3 diagonal block, then inverted.
         inverse.clear();
         inverse.extend(
-            self.members
+            member_mass
                 .iter()
-                .map(|&q| nalgebra::Matrix3::identity() * mass[q as usize]),
+                .map(|&m| nalgebra::Matrix3::identity() * m),
         );
         for d in dampers {
             let nn = dt * d.c * d.normal * d.normal.transpose();
@@ -384,7 +381,7 @@ impl ImplicitSolver {
             }
         }));
         ax.resize(n, Vec3::zeros());
-        self.multiply(mass, dampers, dt, x, ax);
+        multiply_links(member_mass, links, x, ax);
         r.clear();
         r.extend((0..n).map(|l| b[l] - ax[l]));
         z.clear();
@@ -392,28 +389,33 @@ impl ImplicitSolver {
         p.clear();
         p.extend_from_slice(z);
         let mut rz: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
+        let mut rr: f64 = r.iter().map(|v| v.norm_squared()).sum();
+        let threshold = tolerance * b_norm;
         let mut iterations = 0;
         loop {
-            if r.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt() <= CG_TOLERANCE * b_norm {
+            if rr.sqrt() <= threshold {
                 break;
             }
             if iterations == CG_MAX_ITERATIONS as u64 {
                 return None;
             }
-            self.multiply(mass, dampers, dt, p, ax);
+            multiply_links(member_mass, links, p, ax);
             let pap: f64 = (0..n).map(|l| p[l].dot(&ax[l])).sum();
             if pap <= 0.0 {
                 return None;
             }
             let alpha = rz / pap;
+            let (mut rz_next, mut rr_next) = (0.0, 0.0);
             for l in 0..n {
                 x[l] += alpha * p[l];
                 r[l] -= alpha * ax[l];
                 z[l] = inverse[l] * r[l];
+                rz_next += r[l].dot(&z[l]);
+                rr_next += r[l].norm_squared();
             }
-            let rz_next: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
             let beta = rz_next / rz;
             rz = rz_next;
+            rr = rr_next;
             for l in 0..n {
                 p[l] = z[l] + beta * p[l];
             }
@@ -426,9 +428,36 @@ impl ImplicitSolver {
     }
 }
 
+/// y = (M + dt C) x over the members, C given as links (local indices, s = dt c).
+fn multiply_links(member_mass: &[f64], links: &[Link], x: &[Vec3], y: &mut [Vec3]) {
+    for ((y, x), &m) in y.iter_mut().zip(x).zip(member_mass) {
+        *y = m * x;
+    }
+    for d in links {
+        let (i, j) = (d.i as usize, d.j as usize);
+        let relative = if d.j == u32::MAX { x[i] } else { x[i] - x[j] };
+        let push = d.s * d.normal.dot(&relative) * d.normal;
+        y[i] += push;
+        if d.j != u32::MAX {
+            y[j] -= push;
+        }
+    }
+}
+
+/// A damper by local member indices (`j` = u32::MAX: the wall), s = dt c [kg].
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    i: u32,
+    j: u32,
+    s: f64,
+    normal: Vec3,
+}
+
 /// Vectors of the conjugate-gradient solve, by member (kept between steps).
 #[derive(Debug, Clone, Default)]
 struct CgBuffers {
+    links: Vec<Link>,
+    member_mass: Vec<f64>,
     /// Inverse of each member's 3×3 diagonal block of M + dt C.
     inverse: Vec<nalgebra::Matrix3<f64>>,
     b: Vec<Vec3>,
@@ -545,7 +574,7 @@ mod tests {
         // 1e-10 relative residual ⇒ ≤ 1e-8 relative error; forces here are O(1)).
         let mut iterative = force0;
         let mut cg = ImplicitSolver::default();
-        assert!(cg.apply_iterative(&mut iterative, &mass, &dampers, dt, &[]));
+        assert!(cg.apply_iterative(&mut iterative, &mass, &dampers, dt, &[], CG_TOLERANCE));
         for p in 0..3 {
             for k in 0..3 {
                 assert!(

@@ -35,7 +35,7 @@ use std::path::{Path, PathBuf};
 /// Version of [`ImpactCheckpoint`]'s shape. Numbered from 1001, apart from the agglomerate
 /// file's versions ([`crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION`]), so a reader
 /// tells the two apart by the first field ([`saved_kind`]).
-pub const IMPACT_CHECKPOINT_VERSION: u32 = 1002;
+pub const IMPACT_CHECKPOINT_VERSION: u32 = 1003;
 
 /// Steps per Hertz contact time for the dry default step.
 pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
@@ -57,6 +57,8 @@ pub struct ImpactSettings {
     pub stopping: StoppingRule,
     /// Time integration of the viscous lubrication damping (wet laws).
     pub viscous_integration: ViscousIntegration,
+    /// Relative residual of the conjugate gradients (`implicit_global_iterative`).
+    pub cg_tolerance: f64,
 }
 
 /// Default time step [s]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
@@ -227,6 +229,7 @@ impl Impact {
             checkpoint_every: 100,
             stopping,
             viscous_integration: integration,
+            cg_tolerance: sim.cg_tolerance(),
         };
         let (initial_bonds, _) = bonds_and_wall_contacts(&sim);
         let incident = crate::analysis::kinetic_energy(&sim.particles);
@@ -263,6 +266,7 @@ impl Impact {
         }
         let mut sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
         sim.restore_viscous_integration(ck.settings.viscous_integration);
+        sim.set_cg_tolerance(ck.settings.cg_tolerance)?;
         Ok(Impact {
             analysis: AnalysisSettings::thesis(ck.kind),
             sim,
@@ -272,6 +276,14 @@ impl Impact {
 
     pub fn settings(&self) -> &ImpactSettings {
         &self.ck.settings
+    }
+
+    /// Sets the conjugate-gradient tolerance of the implicit viscous solve (kept in the
+    /// checkpoint). Call before running: the forces at the start were solved with the default.
+    pub fn set_cg_tolerance(&mut self, tolerance: f64) -> Result<(), InputError> {
+        self.sim.set_cg_tolerance(tolerance)?;
+        self.ck.settings.cg_tolerance = tolerance;
+        Ok(())
     }
 
     /// Analysis of the current state.

@@ -41,6 +41,10 @@ pub struct SweepPlan {
     /// this field existed mean explicit).
     #[serde(default)]
     pub viscous_integration: crate::engine::ViscousIntegration,
+    /// Relative residual of the conjugate gradients (`None`, and plans written before this
+    /// field existed: [`crate::engine::viscous::CG_TOLERANCE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cg_tolerance: Option<f64>,
     pub cases: Vec<SweepCase>,
 }
 
@@ -95,6 +99,7 @@ impl SweepPlan {
         SweepPlan {
             particles,
             viscous_integration: Default::default(),
+            cg_tolerance: None,
             cases,
         }
     }

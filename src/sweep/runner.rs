@@ -100,6 +100,9 @@ pub fn run_case(
         IMPACT_GAP,
         plan.viscous_integration,
     )?;
+    if let Some(t) = plan.cg_tolerance {
+        impact.set_cg_tolerance(t)?;
+    }
     impact.ck.settings.dump_every = 0;
     impact.ck.settings.checkpoint_every = 0;
     let settings = serde_json::to_string_pretty(impact.settings())?;
