@@ -64,8 +64,9 @@ pub enum Action {
     /// Gathers every case's summary into DIR/results.csv, the Table 4:1/4:2 comparisons,
     /// Figs 4:5–4:7 and the regime borders.
     Collect { dir: PathBuf },
-    /// Figs 4:5–4:7, the regime borders and Tables 4:1/4:2 of one or more finished sweeps
-    /// (e.g. a dry and a wet sweep planned apart), written into OUTPUT.
+    /// Figs 4:5–4:7, the regime borders and Tables 4:1/4:2 of one or more sweeps (e.g. a dry
+    /// and a wet sweep planned apart), written into OUTPUT; cases not finished yet are left
+    /// out and counted in the table's list of sources.
     Figures {
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
@@ -173,7 +174,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         Action::Figures { dirs, output } => {
             let runs = gather(&dirs)?;
             write_atomic(&output.join("results.csv"), results_csv(&runs).as_bytes())?;
-            let table = fragmentation_table(&runs);
+            let table = fragmentation_table(&runs) + &sources_md(&dirs, &runs)?;
             write_atomic(&output.join("tables_4_1_4_2.md"), table.as_bytes())?;
             let report = write_figures(&runs, &output, &invoked_command())?;
             print!("{table}");
@@ -193,6 +194,44 @@ pub fn invoked_command() -> String {
 
 /// The runs of several finished sweeps. Refuses sweeps of different particle counts and a
 /// (liquid content, velocity, seed) run twice.
+/// The sweeps a combined table was gathered from, each with the settings of its wet
+/// impacts (the time step of every case is in its settings.json).
+fn sources_md(
+    dirs: &[PathBuf],
+    runs: &[CollectedRun],
+) -> Result<String, Box<dyn std::error::Error>> {
+    let mut out = format!("\nGathered by `{}` from:\n\n", invoked_command());
+    for dir in dirs {
+        let plan = SweepPlan::load(dir)?;
+        let done = runs
+            .iter()
+            .filter(|r| {
+                plan.cases
+                    .iter()
+                    .any(|c| c.id == r.case.id && c.seed == r.case.seed)
+            })
+            .count();
+        let tolerance = plan
+            .cg_tolerance
+            .unwrap_or(crate::engine::viscous::CG_TOLERANCE);
+        let solver = if plan.viscous_integration
+            == crate::engine::ViscousIntegration::ImplicitGlobalIterative
+        {
+            format!(", CG tolerance {tolerance:e}")
+        } else {
+            String::new()
+        };
+        out += &format!(
+            "- `{}`: {done} of {} cases finished; {} particles; wet viscous integration {}{solver}\n",
+            dir.display(),
+            plan.cases.len(),
+            plan.particles,
+            plan.viscous_integration.name(),
+        );
+    }
+    Ok(out)
+}
+
 pub fn gather(dirs: &[PathBuf]) -> Result<Vec<CollectedRun>, Box<dyn std::error::Error>> {
     let mut runs: Vec<CollectedRun> = Vec::new();
     let mut particles = None;
@@ -208,7 +247,8 @@ pub fn gather(dirs: &[PathBuf]) -> Result<Vec<CollectedRun>, Box<dyn std::error:
             )
             .into());
         }
-        for run in sweep::collect(dir, &plan)? {
+        // Unfinished cases are left out and counted in the table's source list.
+        for run in sweep::collect_finished(dir, &plan)? {
             let same = |r: &CollectedRun| {
                 r.case.liquid_content == run.case.liquid_content
                     && r.case.velocity == run.case.velocity

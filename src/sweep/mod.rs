@@ -211,8 +211,15 @@ pub fn collect(dir: &Path, plan: &SweepPlan) -> Result<Vec<CollectedRun>, SweepE
     if !missing.is_empty() {
         return Err(SweepError::Missing { missing });
     }
+    collect_finished(dir, plan)
+}
+
+/// Reads the summaries of the finished cases in plan order (for figures of a sweep still
+/// running; [`collect`] is the strict one).
+pub fn collect_finished(dir: &Path, plan: &SweepPlan) -> Result<Vec<CollectedRun>, SweepError> {
     plan.cases
         .iter()
+        .filter(|c| is_done(dir, c))
         .map(|case| {
             let path = summary_path(dir, case);
             let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Io {
