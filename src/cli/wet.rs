@@ -27,7 +27,9 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     pub viscosity: Option<f64>,
     /// Time integration of the viscous damping while wetting (see `capdem impact --help`):
-    /// the implicit ones take the Hertz-limited step instead of the viscous one.
+    /// the implicit ones take the Hertz-limited step instead of the viscous one. Measured at
+    /// 4000 particles (paper/performance.md): not faster to rest than explicit, which stays
+    /// the default.
     #[arg(long, default_value = "explicit", value_parser = crate::cli::impact::parse_integration)]
     pub viscous_integration: crate::engine::ViscousIntegration,
     /// Cap on simulated time [s].
