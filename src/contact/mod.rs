@@ -18,7 +18,7 @@ pub mod normal;
 pub mod tangential;
 
 pub use liquid::{ExactBridge, NaseViscous, NoBridge, NoViscous, PendularBridge};
-pub use normal::{Hertz, Jkr, JkrGeometry};
+pub use normal::{Hertz, Jkr, JkrGeometry, JkrNetLimit};
 pub use tangential::{ConstantTorque, ConstantTorqueTwisting, Mindlin, NoFriction, NoRolling};
 
 use crate::material::{Liquid, PairMaterial};
@@ -313,6 +313,8 @@ pub type HertzLaw = Law<Hertz, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 pub type DryJkrLaw = Law<Jkr, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 /// [`DryJkrLaw`] whose torque also resists twisting, for forming agglomerates to rest.
 pub type DryJkrFormationLaw = Law<Jkr, Mindlin, ConstantTorqueTwisting, NoBridge, NoViscous>;
+/// [`DryJkrLaw`] with the limits on the net force (sensitivity study only).
+pub type DryJkrNetLimitLaw = Law<JkrNetLimit, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 /// JKR normal alone (load/unload and sticking checks).
 pub type JkrFrictionlessLaw = Law<Jkr, NoFriction, NoRolling, NoBridge, NoViscous>;
 /// Hertz–Mindlin, rolling, pendular bridges and Nase lubrication (the thesis's wet agglomerate).
@@ -334,17 +336,20 @@ pub enum LawKind {
     WetHertzBridgeStatic,
     /// Hertz–Mindlin + exact (Young–Laplace table) bridge + Nase viscous force.
     WetHertzExactBridge,
-    /// [`LawKind::DryJkr`] with the torque also resisting twisting (formation only). Last:
-    /// checkpoints store a law by its position in this list.
+    /// [`LawKind::DryJkr`] with the torque also resisting twisting (formation only).
     DryJkrFormation,
+    /// [`LawKind::DryJkr`] with the Coulomb and rolling limits on the net normal force
+    /// (sensitivity study). Last: checkpoints store a law by its position in this list.
+    DryJkrNetLimit,
 }
 
 impl LawKind {
-    pub const ALL: [LawKind; 8] = [
+    pub const ALL: [LawKind; 9] = [
         LawKind::HertzFrictionless,
         LawKind::Hertz,
         LawKind::DryJkr,
         LawKind::DryJkrFormation,
+        LawKind::DryJkrNetLimit,
         LawKind::JkrFrictionless,
         LawKind::WetHertzBridge,
         LawKind::WetHertzBridgeStatic,
@@ -357,6 +362,7 @@ impl LawKind {
             LawKind::Hertz => "hertz",
             LawKind::DryJkr => "dry_jkr",
             LawKind::DryJkrFormation => "dry_jkr_formation",
+            LawKind::DryJkrNetLimit => "dry_jkr_net_limit",
             LawKind::JkrFrictionless => "jkr_frictionless",
             LawKind::WetHertzBridge => "wet_hertz_bridge",
             LawKind::WetHertzBridgeStatic => "wet_hertz_bridge_static",
@@ -368,7 +374,10 @@ impl LawKind {
     pub fn adhesive(self) -> bool {
         matches!(
             self,
-            LawKind::DryJkr | LawKind::DryJkrFormation | LawKind::JkrFrictionless
+            LawKind::DryJkr
+                | LawKind::DryJkrFormation
+                | LawKind::DryJkrNetLimit
+                | LawKind::JkrFrictionless
         )
     }
 
@@ -398,6 +407,7 @@ pub fn dispatch<V: LawVisitor>(kind: LawKind, visitor: V) -> V::Output {
         LawKind::Hertz => visitor.visit(&HertzLaw::default()),
         LawKind::DryJkr => visitor.visit(&DryJkrLaw::default()),
         LawKind::DryJkrFormation => visitor.visit(&DryJkrFormationLaw::default()),
+        LawKind::DryJkrNetLimit => visitor.visit(&DryJkrNetLimitLaw::default()),
         LawKind::JkrFrictionless => visitor.visit(&JkrFrictionlessLaw::default()),
         LawKind::WetHertzBridge => visitor.visit(&WetHertzBridgeLaw::default()),
         LawKind::WetHertzBridgeStatic => visitor.visit(&WetHertzBridgeStaticLaw::default()),
@@ -429,6 +439,7 @@ mod tests {
             (LawKind::WetHertzBridgeStatic, 5),
             (LawKind::WetHertzExactBridge, 6),
             (LawKind::DryJkrFormation, 7),
+            (LawKind::DryJkrNetLimit, 8),
         ];
         assert_eq!(pinned.len(), LawKind::ALL.len());
         for (law, index) in pinned {

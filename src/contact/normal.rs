@@ -169,11 +169,20 @@ impl JkrGeometry {
 /// follows F(a(δ)) in compression and in tension (necking) down to δ_c, where it breaks.
 /// The Coulomb and rolling limits use F + 2F_c (Thornton & Yin 1991: sliding starts at
 /// |F_t| = μ(F_n + 2F_c)), which stays ≥ 4/9 F_c > 0 on the whole stable branch.
-/// With W = 0 it is Hertz.
+/// With W = 0 it is Hertz. `NET_FORCE_LIMIT` = true is the sensitivity variant
+/// [`JkrNetLimit`].
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Jkr;
+pub struct JkrWith<const NET_FORCE_LIMIT: bool>;
 
-impl NormalModel for Jkr {
+/// JKR with the Thornton & Yin limits (capdem's dry law).
+pub type Jkr = JkrWith<false>;
+/// JKR whose Coulomb and rolling limits use the net normal force |F| (the Hertz law's μ|F_n|
+/// applied to the adhesive force, as a code that adds cohesion to the normal force before the
+/// friction limit would do): near zero around F = 0, so bonds slide and roll far more easily.
+/// Only for the dry-strength sensitivity study (the thesis's JKR code is not public).
+pub type JkrNetLimit = JkrWith<true>;
+
+impl<const NET_FORCE_LIMIT: bool> NormalModel for JkrWith<NET_FORCE_LIMIT> {
     const BEYOND_CONTACT: bool = true;
     const ADHESIVE: bool = true;
 
@@ -212,7 +221,11 @@ impl NormalModel for Jkr {
             force,
             elastic_force: elastic,
             contact_radius: a,
-            limit_force: (force + 2.0 * jkr.pull_off_force()).abs(),
+            limit_force: if NET_FORCE_LIMIT {
+                force.abs()
+            } else {
+                (force + 2.0 * jkr.pull_off_force()).abs()
+            },
             stiffness,
             damping,
         })
@@ -256,6 +269,39 @@ mod tests {
             -5.0 / 9.0 * j.pull_off_force(),
             max_relative = 1e-12
         );
+    }
+
+    /// The two limit conventions on one contact in compression, at zero net force and in
+    /// tension: Thornton & Yin |F + 2F_c|, the net variant |F|.
+    #[test]
+    fn friction_limit_conventions() {
+        let m = Material::table_3_1_particle();
+        let p = PairMaterial::new(&m, &m, &Interaction::table_3_1_particle_particle());
+        let j = geometry();
+        let fc = j.pull_off_force();
+        let a0 = j.equilibrium_radius();
+        for &u in &[2.0, 1.0, 0.5] {
+            let k = Kinematics {
+                normal: crate::state::Vec3::z(),
+                overlap: j.overlap(u * a0),
+                relative_velocity: crate::state::Vec3::zeros(),
+                relative_angular_velocity: crate::state::Vec3::zeros(),
+                reduced_radius: j.reduced_radius,
+                reduced_mass: 1e-12,
+                radius_i: 2.0 * j.reduced_radius,
+                radius_j: Some(2.0 * j.reduced_radius),
+                dt: 0.0,
+            };
+            let mut h = ContactHistory {
+                attached: true,
+                ..ContactHistory::default()
+            };
+            let thornton = JkrWith::<false>.normal(&k, &p, &mut h.clone()).unwrap();
+            let net = JkrWith::<true>.normal(&k, &p, &mut h).unwrap();
+            assert_eq!(thornton.force, net.force);
+            assert_relative_eq!(thornton.limit_force, (net.force + 2.0 * fc).abs());
+            assert_relative_eq!(net.limit_force, net.force.abs());
+        }
     }
 
     #[test]
