@@ -214,19 +214,23 @@ fn sources_md(
         let tolerance = plan
             .cg_tolerance
             .unwrap_or(crate::engine::viscous::CG_TOLERANCE);
-        let solver = if plan.viscous_integration
+        let wet = if plan.cases.iter().all(|c| c.liquid_content == 0.0) {
+            "dry impacts only".to_string()
+        } else if plan.viscous_integration
             == crate::engine::ViscousIntegration::ImplicitGlobalIterative
         {
-            format!(", CG tolerance {tolerance:e}")
+            format!(
+                "wet viscous integration {}, CG tolerance {tolerance:e}",
+                plan.viscous_integration.name()
+            )
         } else {
-            String::new()
+            format!("wet viscous integration {}", plan.viscous_integration.name())
         };
         out += &format!(
-            "- `{}`: {done} of {} cases finished; {} particles; wet viscous integration {}{solver}\n",
+            "- `{}`: {done} of {} cases finished; {} particles; {wet}\n",
             dir.display(),
             plan.cases.len(),
             plan.particles,
-            plan.viscous_integration.name(),
         );
     }
     Ok(out)
