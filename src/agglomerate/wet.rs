@@ -13,7 +13,7 @@
 //! ([`Simulation::stable_time_step_estimate`], which holds 2m*/c and the Hertz bound), so a
 //! velocity-Verlet step stays well inside its stability region. With an implicit viscous
 //! treatment ([`WetSettings::viscous_integration`]) the estimate drops the viscous term and
-//! the step is Hertz-limited (≈ 10× larger; paper/performance.md).
+//! the step is contact-limited (41 ns against 0.67 ns at 4000 particles; paper/performance.md).
 
 use crate::agglomerate::formation::{AgglomerateFile, RestCriterion, StageReport, run_to_rest};
 use crate::analysis::BondKind;

@@ -37,7 +37,8 @@ pub struct Args {
     #[arg(long, default_value = "explicit", value_parser = parse_integration)]
     pub viscous_integration: ViscousIntegration,
     /// Relative residual of the conjugate gradients of implicit_global_iterative, (0, 1e-2]
-    /// (paper/performance/cg_tolerance_study.md measures the error against it).
+    /// (paper/performance/cg_tolerance_study.md measures the error against it). With
+    /// --resume the checkpoint's tolerance is used.
     #[arg(long, default_value_t = crate::engine::viscous::CG_TOLERANCE)]
     pub cg_tolerance: f64,
     /// Initial gap between wall and agglomerate [m].

@@ -192,8 +192,6 @@ pub fn invoked_command() -> String {
     format!("capdem {}", args.join(" "))
 }
 
-/// The runs of several finished sweeps. Refuses sweeps of different particle counts and a
-/// (liquid content, velocity, seed) run twice.
 /// The sweeps a combined table was gathered from, each with the settings of its wet
 /// impacts (the time step of every case is in its settings.json).
 fn sources_md(
@@ -224,7 +222,10 @@ fn sources_md(
                 plan.viscous_integration.name()
             )
         } else {
-            format!("wet viscous integration {}", plan.viscous_integration.name())
+            format!(
+                "wet viscous integration {}",
+                plan.viscous_integration.name()
+            )
         };
         out += &format!(
             "- `{}`: {done} of {} cases finished; {} particles; {wet}\n",
@@ -236,6 +237,8 @@ fn sources_md(
     Ok(out)
 }
 
+/// The finished runs of several sweeps. Refuses sweeps of different particle counts and a
+/// (liquid content, velocity, seed) run twice.
 pub fn gather(dirs: &[PathBuf]) -> Result<Vec<CollectedRun>, Box<dyn std::error::Error>> {
     let mut runs: Vec<CollectedRun> = Vec::new();
     let mut particles = None;
