@@ -41,6 +41,16 @@ fn tmp(name: &str) -> std::path::PathBuf {
     dir.join(name)
 }
 
+/// Table 3:4's characterisation of a dry agglomerate file, from its bonds.
+fn characterise_dry(a: &AgglomerateFile) -> capdem::agglomerate::characterise::Characterisation {
+    let bonds = pair_bonds_of_state(&a.state, a.law);
+    characterise(
+        &a.state.particles,
+        &bonds,
+        &BondModel::thesis(BondKind::Dry),
+    )
+}
+
 /// An impact run to its verdict with the default rule, its cap at `cap` × (gap + R)/V.
 fn impact(agg: &AgglomerateFile, velocity: f64, cap: f64) -> Summary {
     let mut imp = Impact::new(agg, velocity, None, None, 1e-6).unwrap();
@@ -83,12 +93,7 @@ fn small_agglomerates_are_compacted_and_bonded() {
             ..FormationSettings::default()
         };
         let a = form(&s, |_, _, _| {}).expect("formation runs");
-        let bonds = pair_bonds_of_state(&a.state, a.law);
-        let c = characterise(
-            &a.state.particles,
-            &bonds,
-            &BondModel::thesis(BondKind::Dry),
-        );
+        let c = characterise_dry(&a);
         assert!(
             a.stages[0].peak_speed > 0.0,
             "{particles}: {:?}",
@@ -120,12 +125,7 @@ fn formation_reaches_rest_and_is_characterised() {
             .iter()
             .all(|v| *v == Vec3::zeros())
     );
-    let bonds = pair_bonds_of_state(&a.state, a.law);
-    let c = characterise(
-        &a.state.particles,
-        &bonds,
-        &BondModel::thesis(BondKind::Dry),
-    );
+    let c = characterise_dry(a);
     // A connected agglomerate: every particle bonded (coordination ≥ 1), and the porosity of a
     // sticky random packing (random loose packing 0.40–0.45, ballistic aggregates above).
     assert_eq!(

@@ -139,11 +139,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 );
             }
             plan.viscous_integration = viscous_integration;
-            if let Some(t) = cg_tolerance {
-                plan.cg_tolerance = Some(check("--cg-tolerance", t, "(0, 1e-2]", |t| {
-                    t > 0.0 && t <= 1e-2
-                })?);
-            }
+            plan.cg_tolerance = cg_tolerance
+                .map(|t| crate::engine::viscous::check_cg_tolerance("--cg-tolerance", t))
+                .transpose()?;
             plan.save(&output)?;
             println!(
                 "{} runs planned in {}",
@@ -203,11 +201,8 @@ fn sources_md(
         let plan = SweepPlan::load(dir)?;
         let done = runs
             .iter()
-            .filter(|r| {
-                plan.cases
-                    .iter()
-                    .any(|c| c.id == r.case.id && c.seed == r.case.seed)
-            })
+            // Case ids name liquid content, velocity and seed, unique across the sweeps.
+            .filter(|r| plan.cases.iter().any(|c| c.id == r.case.id))
             .count();
         let tolerance = plan
             .cg_tolerance

@@ -428,9 +428,7 @@ impl Simulation {
     /// [`viscous::CG_TOLERANCE`]; paper/performance.md measures the error against it).
     /// Takes effect at the next force evaluation.
     pub fn set_cg_tolerance(&mut self, tolerance: f64) -> Result<(), InputError> {
-        self.cg_tolerance = check("--cg-tolerance", tolerance, "(0, 1e-2]", |t| {
-            t > 0.0 && t <= 1e-2
-        })?;
+        self.cg_tolerance = viscous::check_cg_tolerance("--cg-tolerance", tolerance)?;
         Ok(())
     }
     pub fn cg_tolerance(&self) -> f64 {

@@ -356,11 +356,11 @@ impl ImplicitSolver {
                 .iter()
                 .map(|&m| nalgebra::Matrix3::identity() * m),
         );
-        for d in dampers {
-            let nn = dt * d.c * d.normal * d.normal.transpose();
-            inverse[self.local[d.i as usize] as usize] += nn;
-            if let Some(j) = d.j {
-                inverse[self.local[j as usize] as usize] += nn;
+        for d in links.iter() {
+            let nn = d.s * d.normal * d.normal.transpose();
+            inverse[d.i as usize] += nn;
+            if d.j != u32::MAX {
+                inverse[d.j as usize] += nn;
             }
         }
         for block in inverse.iter_mut() {
@@ -466,6 +466,11 @@ struct CgBuffers {
     r: Vec<Vec3>,
     z: Vec<Vec3>,
     p: Vec<Vec3>,
+}
+
+/// Checks a conjugate-gradient tolerance given as `field`: (0, 1e-2].
+pub fn check_cg_tolerance(field: &str, tolerance: f64) -> Result<f64, crate::error::InputError> {
+    crate::error::check(field, tolerance, "(0, 1e-2]", |t| t > 0.0 && t <= 1e-2)
 }
 
 /// Relative residual at which [`ImplicitSolver::apply_iterative`] stops: the velocity

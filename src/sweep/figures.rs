@@ -1089,42 +1089,51 @@ pub fn write_figures(
     })?;
     let borders = borders(runs);
     let mut files = Vec::new();
-    let fig45 = velocity_figure_svg(
-        "Fig 4:5 (capdem): damage ratio and initial bonds broken",
-        runs,
-        &FIG_4_5,
-        command,
-    )
-    .map_err(plot_err("fig_4_5.svg"))?;
-    write(out, "fig_4_5.svg", &fig45, &mut files)?;
-    write(
-        out,
-        "fig_4_5.csv",
-        &stats_csv(runs, &FIG_4_5, command),
-        &mut files,
-    )?;
-    let fig46 = velocity_figure_svg(
-        "Fig 4:6 (capdem): capture ratio and total adhesive force per gram",
-        runs,
-        &FIG_4_6,
-        command,
-    )
-    .map_err(plot_err("fig_4_6.svg"))?;
-    write(out, "fig_4_6.svg", &fig46, &mut files)?;
-    write(
-        out,
-        "fig_4_6.csv",
-        &stats_csv(runs, &FIG_4_6, command),
-        &mut files,
-    )?;
-    let fig47 = regime_map_svg(runs, &borders, command).map_err(plot_err("fig_4_7.svg"))?;
-    write(out, "fig_4_7.svg", &fig47, &mut files)?;
-    write(
-        out,
-        "fig_4_7.csv",
-        &stats_csv(runs, &FIG_4_7, command),
-        &mut files,
-    )?;
+    // Each figure as SVG, with the numbers behind it as CSV.
+    let figures: [(
+        &'static str,
+        &'static str,
+        Result<String, String>,
+        &[Quantity],
+    ); 3] = [
+        (
+            "fig_4_5.svg",
+            "fig_4_5.csv",
+            velocity_figure_svg(
+                "Fig 4:5 (capdem): damage ratio and initial bonds broken",
+                runs,
+                &FIG_4_5,
+                command,
+            ),
+            &FIG_4_5,
+        ),
+        (
+            "fig_4_6.svg",
+            "fig_4_6.csv",
+            velocity_figure_svg(
+                "Fig 4:6 (capdem): capture ratio and total adhesive force per gram",
+                runs,
+                &FIG_4_6,
+                command,
+            ),
+            &FIG_4_6,
+        ),
+        (
+            "fig_4_7.svg",
+            "fig_4_7.csv",
+            regime_map_svg(runs, &borders, command),
+            &FIG_4_7,
+        ),
+    ];
+    for (svg_name, csv_name, svg, quantities) in figures {
+        write(out, svg_name, &svg.map_err(plot_err(svg_name))?, &mut files)?;
+        write(
+            out,
+            csv_name,
+            &stats_csv(runs, quantities, command),
+            &mut files,
+        )?;
+    }
     write(
         out,
         "regime_borders.csv",
