@@ -1,6 +1,7 @@
 //! The sweep end to end through the `capdem` binary, on a 40-particle agglomerate: a sweep
 //! run in two shards, out of order, collects to exactly the same
-//! results as one process, and a finished case is never run again (a killed shard resuming
+//! results as one process and as two tasks at once (`--jobs 2`), and a finished case is
+//! never run again (a killed shard resuming
 //! is tested in `src/sweep/mod.rs`); collect and `sweep figures` write Figs 4:5–4:7 and the
 //! regime borders.
 
@@ -74,6 +75,27 @@ fn sharded_and_resumed_sweep_collects_like_one_process() {
         std::fs::read_to_string(sharded.join("results.csv")).unwrap(),
         reference
     );
+
+    // Two tasks at once in one process: the same table, and the wetting done once.
+    let jobs = fresh("jobs");
+    plan(&jobs);
+    let j = jobs.to_str().unwrap();
+    let log = capdem(&["sweep", "run", j, "--jobs", "2"]);
+    let log = String::from_utf8_lossy(&log.stderr);
+    assert_eq!(log.matches("wetting the").count(), 1, "{log}");
+    capdem(&["sweep", "collect", j]);
+    assert_eq!(
+        std::fs::read_to_string(jobs.join("results.csv")).unwrap(),
+        reference
+    );
+    let zero = Command::new(env!("CARGO_BIN_EXE_capdem"))
+        .args(["sweep", "run", j, "--jobs", "0"])
+        .output()
+        .unwrap();
+    assert!(!zero.status.success());
+    let zero = String::from_utf8_lossy(&zero.stderr);
+    assert!(zero.contains("--jobs") && zero.contains("[1, 256]"), "{zero}");
+    std::fs::remove_dir_all(jobs).unwrap();
 
     // Collect also drew the figures and the borders into the sweep folder.
     for name in [

@@ -7,11 +7,11 @@
 //! (hours; resumable: run it again to continue).
 
 use crate::capillary::table::CapillaryTable;
-use crate::cli::sweep::{Preset, preset_plan, write_collected};
+use crate::cli::sweep::{Preset, preset_plan, run_all, write_collected};
 use crate::engine::verify;
 use crate::golden::tables::{all_tables, readme};
 use crate::io::atomic::write_atomic;
-use crate::sweep::{self, runner::run_case};
+use crate::sweep;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -106,9 +106,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         plan.cases.len(),
         plan.particles
     );
-    sweep::run_shard(&dir, &plan, (1, 1), |case, case_out| {
-        run_case(&dir, &plan, case, case_out).map_err(|e| e.to_string())
-    })?;
+    // One task per core: the cases are independent and each is deterministic.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    run_all(&dir, &plan, (1, 1), sweep::Workers::sharing_cores(cores))?;
     write_collected(&dir, &plan)?;
     let _ = writeln!(
         index,

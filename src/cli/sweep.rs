@@ -6,8 +6,8 @@ use crate::io::atomic::write_atomic;
 pub use crate::sweep::figures::mean_and_spread;
 use crate::sweep::figures::{liquid_label, thesis_column, write_figures};
 use crate::sweep::{
-    self, CollectedRun, SweepPlan, THESIS_LIQUID_CONTENTS, THESIS_VELOCITIES, parse_shard,
-    runner::run_case,
+    self, CollectedRun, SweepPlan, THESIS_LIQUID_CONTENTS, THESIS_VELOCITIES, Workers, parse_shard,
+    runner::{agglomerate, run_case},
 };
 use clap::{Args as ClapArgs, Subcommand, ValueEnum};
 use std::fmt::Write as _;
@@ -60,6 +60,11 @@ pub enum Action {
         dir: PathBuf,
         #[arg(long, default_value = "1/1")]
         shard: String,
+        /// Tasks at once (formations, wettings, impacts), sharing the cores; each
+        /// agglomerate is made once, before its impacts. 1 (default) runs one task at a time
+        /// on all threads. Results do not depend on it.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
     },
     /// Gathers every case's summary into DIR/results.csv, the Table 4:1/4:2 comparisons,
     /// Figs 4:5–4:7 and the regime borders.
@@ -150,18 +155,29 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             );
             Ok(())
         }
-        Action::Run { dir, shard } => {
+        Action::Run { dir, shard, jobs } => {
             let (k, n) = parse_shard(&shard)?;
+            if !(1..=256).contains(&jobs) {
+                return Err(InputError::out_of_range("--jobs", jobs as f64, "[1, 256]").into());
+            }
             let plan = SweepPlan::load(&dir)?;
             let todo = plan
                 .shard(k, n)
                 .filter(|c| !sweep::is_done(&dir, c))
                 .count();
-            eprintln!("shard {k}/{n}: {todo} run(s) to do");
-            let ran = sweep::run_shard(&dir, &plan, (k, n), |case, out| {
-                run_case(&dir, &plan, case, out).map_err(|e| e.to_string())
-            })?;
-            eprintln!("shard {k}/{n}: ran {}", ran.len());
+            eprintln!("shard {k}/{n}: {todo} run(s) to do, {jobs} at once");
+            let clock = std::time::Instant::now();
+            let workers = if jobs == 1 {
+                Workers::SEQUENTIAL
+            } else {
+                Workers::sharing_cores(jobs)
+            };
+            let ran = run_all(&dir, &plan, (k, n), workers)?;
+            eprintln!(
+                "shard {k}/{n}: ran {} in {:.1} s wall",
+                ran.len(),
+                clock.elapsed().as_secs_f64()
+            );
             Ok(())
         }
         Action::Collect { dir } => {
@@ -182,6 +198,27 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             Ok(())
         }
     }
+}
+
+/// Runs the undone cases of a shard with the sweep's own agglomerates and impacts.
+pub fn run_all(
+    dir: &Path,
+    plan: &SweepPlan,
+    shard: (usize, usize),
+    workers: Workers,
+) -> Result<Vec<String>, sweep::SweepError> {
+    sweep::run_shard(
+        dir,
+        plan,
+        shard,
+        workers,
+        |key| {
+            agglomerate(dir, plan, key)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        },
+        |case, out| run_case(dir, plan, case, out).map_err(|e| e.to_string()),
+    )
 }
 
 /// The command line of this process, as "capdem ARGS".

@@ -59,6 +59,10 @@ pub enum SweepError {
     },
     #[error("{path}: {message}")]
     Format { path: PathBuf, message: String },
+    #[error("a sweep task panicked: {message}")]
+    Panic { message: String },
+    #[error("{what} could not be made: {message}")]
+    Prepare { what: String, message: String },
     #[error("case {id} failed: {message}")]
     Case { id: String, message: String },
     #[error("{} case(s) have no summary yet: {}", missing.len(), missing.join(", "))]
@@ -162,35 +166,250 @@ pub fn is_done(dir: &Path, case: &SweepCase) -> bool {
     summary_path(dir, case).is_file()
 }
 
-/// Runs the undone cases of a shard with `run_case(case, case_dir)`, which returns the
-/// case's summary; the summary is then written atomically, marking the case done.
-/// Returns the ids run now (cases already done are skipped).
+/// An agglomerate that impacts share: the dry one of a seed, or that one wetted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgglomerateKey {
+    pub seed: u64,
+    /// 0 for the dry agglomerate.
+    pub liquid_content: f64,
+}
+
+impl AgglomerateKey {
+    pub fn of(case: &SweepCase) -> Self {
+        AgglomerateKey {
+            seed: case.seed,
+            liquid_content: case.liquid_content,
+        }
+    }
+
+    /// The agglomerate this one is made from (a wet one is the dry one wetted).
+    pub fn source(&self) -> Option<Self> {
+        (self.liquid_content != 0.0).then_some(AgglomerateKey {
+            seed: self.seed,
+            liquid_content: 0.0,
+        })
+    }
+}
+
+impl std::fmt::Display for AgglomerateKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.liquid_content == 0.0 {
+            write!(f, "dry agglomerate of seed {}", self.seed)
+        } else {
+            write!(
+                f,
+                "agglomerate of seed {} wetted at {}",
+                self.seed, self.liquid_content
+            )
+        }
+    }
+}
+
+/// How a shard is run on one machine.
+#[derive(Debug, Clone, Copy)]
+pub struct Workers {
+    /// Tasks run at once (agglomerates formed or wetted, impacts), each on its own thread.
+    pub jobs: usize,
+    /// Threads of each task's rayon pool (results do not depend on it).
+    pub threads_per_job: usize,
+}
+
+impl Workers {
+    /// One task at a time on the current rayon pool's threads.
+    pub const SEQUENTIAL: Workers = Workers {
+        jobs: 1,
+        threads_per_job: 0,
+    };
+
+    /// `jobs` tasks at once sharing the machine's cores (at least one thread each).
+    pub fn sharing_cores(jobs: usize) -> Workers {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Workers {
+            jobs: jobs.max(1),
+            threads_per_job: (cores / jobs.max(1)).max(1),
+        }
+    }
+}
+
+/// A task of a shard: make an agglomerate, or run an impact (plan index).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Task {
+    Prepare(usize),
+    Impact(usize),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Progress {
+    Waiting,
+    Running,
+    Done,
+}
+
+/// The shared state of the workers of [`run_shard`].
+struct Schedule {
+    keys: Vec<(AgglomerateKey, Progress)>,
+    cases: Vec<(usize, Progress)>,
+    failure: Option<SweepError>,
+}
+
+impl Schedule {
+    fn key_done(&self, key: AgglomerateKey) -> bool {
+        self.keys
+            .iter()
+            .any(|&(k, p)| k == key && p == Progress::Done)
+    }
+
+    /// The next task by priority, marked running: agglomerates first (they gate the
+    /// impacts; the wettings are the long ones), then impacts in plan order whose
+    /// agglomerate exists. `None` with `finished` false means "wait".
+    fn next(&mut self, plan: &SweepPlan) -> (Option<Task>, bool) {
+        if self.failure.is_some() {
+            return (None, true);
+        }
+        let ready = |s: &Self, key: AgglomerateKey| key.source().is_none_or(|k| s.key_done(k));
+        if let Some(i) = (0..self.keys.len())
+            .find(|&i| self.keys[i].1 == Progress::Waiting && ready(self, self.keys[i].0))
+        {
+            self.keys[i].1 = Progress::Running;
+            return (Some(Task::Prepare(i)), false);
+        }
+        if let Some(i) = (0..self.cases.len()).find(|&i| {
+            self.cases[i].1 == Progress::Waiting
+                && self.key_done(AgglomerateKey::of(&plan.cases[self.cases[i].0]))
+        }) {
+            self.cases[i].1 = Progress::Running;
+            return (Some(Task::Impact(self.cases[i].0)), false);
+        }
+        let finished = self.cases.iter().all(|&(_, p)| p == Progress::Done);
+        (None, finished)
+    }
+}
+
+/// Runs the undone cases of shard `(k, n)` on `workers`. Each agglomerate the shard needs
+/// is made once by `prepare` (a wetting after its dry agglomerate) before the impacts that
+/// hit it; `run_case(case, case_dir)` returns an impact's summary, which is then written
+/// atomically, marking the case done. Free workers take agglomerates first, then impacts
+/// in plan order. Returns the ids run now in the order they finished (cases already done
+/// are skipped). The first failure stops the hand-out of new tasks and is returned once the
+/// running ones end. Every task is deterministic, so the outputs do not depend on
+/// `workers` or on the order the tasks finish.
 pub fn run_shard(
     dir: &Path,
     plan: &SweepPlan,
     (k, n): (usize, usize),
-    mut run_case: impl FnMut(&SweepCase, &Path) -> Result<Summary, String>,
+    workers: Workers,
+    prepare: impl Fn(AgglomerateKey) -> Result<(), String> + Sync,
+    run_case: impl Fn(&SweepCase, &Path) -> Result<Summary, String> + Sync,
 ) -> Result<Vec<String>, SweepError> {
-    let mut ran = Vec::new();
-    for case in plan.shard(k, n) {
-        if is_done(dir, case) {
+    let mut keys: Vec<(AgglomerateKey, Progress)> = Vec::new();
+    let mut cases = Vec::new();
+    for (i, case) in plan.cases.iter().enumerate() {
+        if i % n != k - 1 || is_done(dir, case) {
             continue;
         }
-        let out = case_dir(dir, case);
-        std::fs::create_dir_all(&out).map_err(|source| SweepError::Io {
-            path: out.clone(),
-            source,
-        })?;
-        let summary = run_case(case, &out).map_err(|message| SweepError::Case {
-            id: case.id.clone(),
-            message,
-        })?;
-        let path = summary_path(dir, case);
-        write_atomic(&path, summary.to_json().as_bytes())
-            .map_err(|source| SweepError::Io { path, source })?;
-        ran.push(case.id.clone());
+        let key = AgglomerateKey::of(case);
+        for needed in key.source().into_iter().chain([key]) {
+            if !keys.iter().any(|&(k, _)| k == needed) {
+                keys.push((needed, Progress::Waiting));
+            }
+        }
+        cases.push((i, Progress::Waiting));
     }
-    Ok(ran)
+    let schedule = std::sync::Mutex::new(Schedule {
+        keys,
+        cases,
+        failure: None,
+    });
+    let changed = std::sync::Condvar::new();
+    let ran = std::sync::Mutex::new(Vec::new());
+
+    let run_task = |task: Task| -> Result<(), SweepError> {
+        match task {
+            Task::Prepare(i) => {
+                let key = schedule.lock().unwrap().keys[i].0;
+                prepare(key).map_err(|message| SweepError::Prepare {
+                    what: key.to_string(),
+                    message,
+                })
+            }
+            Task::Impact(i) => {
+                let case = &plan.cases[i];
+                let out = case_dir(dir, case);
+                std::fs::create_dir_all(&out).map_err(|source| SweepError::Io {
+                    path: out.clone(),
+                    source,
+                })?;
+                let summary = run_case(case, &out).map_err(|message| SweepError::Case {
+                    id: case.id.clone(),
+                    message,
+                })?;
+                let path = summary_path(dir, case);
+                write_atomic(&path, summary.to_json().as_bytes())
+                    .map_err(|source| SweepError::Io { path, source })?;
+                ran.lock().unwrap().push(case.id.clone());
+                Ok(())
+            }
+        }
+    };
+    let worker = || {
+        loop {
+            let task = {
+                let mut s = schedule.lock().unwrap();
+                loop {
+                    match s.next(plan) {
+                        (Some(task), _) => break task,
+                        (None, true) => return,
+                        (None, false) => s = changed.wait(s).unwrap(),
+                    }
+                }
+            };
+            // A panicking task is a failure too, so the other workers do not wait forever.
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_task(task)))
+                .unwrap_or_else(|panic| {
+                    let message = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_else(|| "panicked".to_string());
+                    Err(SweepError::Panic { message })
+                });
+            let mut s = schedule.lock().unwrap();
+            match result {
+                Ok(()) => match task {
+                    Task::Prepare(i) => s.keys[i].1 = Progress::Done,
+                    Task::Impact(i) => {
+                        if let Some(c) = s.cases.iter_mut().find(|c| c.0 == i) {
+                            c.1 = Progress::Done;
+                        }
+                    }
+                },
+                Err(e) => {
+                    s.failure.get_or_insert(e);
+                }
+            }
+            changed.notify_all();
+        }
+    };
+    std::thread::scope(|scope| {
+        for _ in 0..workers.jobs.max(1) {
+            scope.spawn(|| {
+                if workers.threads_per_job == 0 {
+                    return worker();
+                }
+                match rayon::ThreadPoolBuilder::new()
+                    .num_threads(workers.threads_per_job)
+                    .build()
+                {
+                    Ok(pool) => pool.install(worker),
+                    Err(_) => worker(),
+                }
+            });
+        }
+    });
+    match schedule.into_inner().unwrap().failure {
+        Some(e) => Err(e),
+        None => Ok(ran.into_inner().unwrap()),
+    }
 }
 
 /// One collected row: the case and its summary.
@@ -241,6 +460,8 @@ pub fn collect_finished(dir: &Path, plan: &SweepPlan) -> Result<Vec<CollectedRun
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
 
     #[test]
     fn thesis_grid_has_every_combination_once() {
@@ -313,49 +534,204 @@ mod tests {
         d
     }
 
+    fn no_preparation(_: AgglomerateKey) -> Result<(), String> {
+        Ok(())
+    }
+
     #[test]
     fn sharded_collect_equals_single_process_and_resume_skips_finished_cases() {
         let plan = SweepPlan::grid(6, &[0.0, 1e-3], &[0.5, 1.0, 2.0], &[1, 2]);
         let single = temp_dir("single");
         plan.save(&single).unwrap();
         assert_eq!(SweepPlan::load(&single).unwrap(), plan);
-        run_shard(&single, &plan, (1, 1), |c, _| Ok(fake_impact(c))).unwrap();
+        let sequential = Workers::SEQUENTIAL;
+        run_shard(
+            &single,
+            &plan,
+            (1, 1),
+            sequential,
+            no_preparation,
+            |c, _| Ok(fake_impact(c)),
+        )
+        .unwrap();
         let reference = collect(&single, &plan).unwrap();
 
         // Three shards; shard 2 is "killed" after its first case, then resumed.
         let sharded = temp_dir("sharded");
-        let mut calls = 0;
-        let killed = run_shard(&sharded, &plan, (2, 3), |c, _| {
-            calls += 1;
-            if calls == 2 {
-                Err("killed".into())
-            } else {
-                Ok(fake_impact(c))
-            }
-        });
+        let calls = AtomicUsize::new(0);
+        let killed = run_shard(
+            &sharded,
+            &plan,
+            (2, 3),
+            sequential,
+            no_preparation,
+            |c, _| {
+                if calls.fetch_add(1, Ordering::SeqCst) == 1 {
+                    Err("killed".into())
+                } else {
+                    Ok(fake_impact(c))
+                }
+            },
+        );
         assert!(matches!(killed, Err(SweepError::Case { .. })));
         assert!(matches!(
             collect(&sharded, &plan),
             Err(SweepError::Missing { .. })
         ));
-        let resumed = run_shard(&sharded, &plan, (2, 3), |c, _| Ok(fake_impact(c))).unwrap();
+        let resumed = run_shard(
+            &sharded,
+            &plan,
+            (2, 3),
+            sequential,
+            no_preparation,
+            |c, _| Ok(fake_impact(c)),
+        )
+        .unwrap();
         assert_eq!(
             resumed.len(),
             plan.shard(2, 3).count() - 1,
             "the finished case is not redone"
         );
         for k in [1, 3] {
-            run_shard(&sharded, &plan, (k, 3), |c, _| Ok(fake_impact(c))).unwrap();
+            run_shard(
+                &sharded,
+                &plan,
+                (k, 3),
+                sequential,
+                no_preparation,
+                |c, _| Ok(fake_impact(c)),
+            )
+            .unwrap();
         }
         assert_eq!(collect(&sharded, &plan).unwrap(), reference);
-        assert!(
-            run_shard(&sharded, &plan, (1, 1), |_, _| -> Result<Summary, String> {
-                panic!("everything is done")
-            })
-            .unwrap()
-            .is_empty()
+        let everything_done = run_shard(
+            &sharded,
+            &plan,
+            (1, 1),
+            sequential,
+            |_| panic!("nothing to prepare"),
+            |_, _| -> Result<Summary, String> { panic!("everything is done") },
         );
+        assert!(everything_done.unwrap().is_empty());
         std::fs::remove_dir_all(single).unwrap();
         std::fs::remove_dir_all(sharded).unwrap();
+    }
+
+    /// Several workers: every agglomerate is made once, after the one it is made from and
+    /// before any impact on it; each task runs on a pool of the stated size; the results
+    /// equal one worker's.
+    #[test]
+    fn workers_make_each_agglomerate_once_before_its_impacts() {
+        let plan = SweepPlan::grid(6, &[0.0, 1e-4, 1e-3], &[0.5, 1.0, 2.0], &[1, 2]);
+        let single = temp_dir("one-worker");
+        run_shard(
+            &single,
+            &plan,
+            (1, 1),
+            Workers::SEQUENTIAL,
+            no_preparation,
+            |c, _| Ok(fake_impact(c)),
+        )
+        .unwrap();
+        let reference = collect(&single, &plan).unwrap();
+
+        let parallel = temp_dir("three-workers");
+        let workers = Workers {
+            jobs: 3,
+            threads_per_job: 2,
+        };
+        let made = Mutex::new(Vec::<AgglomerateKey>::new());
+        let ran = run_shard(
+            &parallel,
+            &plan,
+            (1, 1),
+            workers,
+            |key| {
+                assert_eq!(rayon::current_num_threads(), 2);
+                let made_now = made.lock().unwrap();
+                if let Some(source) = key.source() {
+                    assert!(made_now.contains(&source), "{key} before {source}");
+                }
+                assert!(!made_now.contains(&key), "{key} made twice");
+                drop(made_now);
+                // Making takes time: idle workers must wait for it, not start impacts.
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                made.lock().unwrap().push(key);
+                Ok(())
+            },
+            |c, _| {
+                assert_eq!(rayon::current_num_threads(), 2);
+                let key = AgglomerateKey::of(c);
+                assert!(made.lock().unwrap().contains(&key), "{} before {key}", c.id);
+                Ok(fake_impact(c))
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            made.lock().unwrap().len(),
+            2 * 3,
+            "2 seeds x 3 agglomerates"
+        );
+        assert_eq!(ran.len(), plan.cases.len());
+        assert_eq!(collect(&parallel, &plan).unwrap(), reference);
+        std::fs::remove_dir_all(single).unwrap();
+        std::fs::remove_dir_all(parallel).unwrap();
+    }
+
+    /// A failed wetting names its agglomerate and no impact on it runs; a panicking impact
+    /// ends the run with an error instead of leaving the other workers waiting.
+    #[test]
+    fn a_failed_task_stops_the_run_with_its_reason() {
+        let plan = SweepPlan::grid(6, &[0.0, 1e-3], &[0.5, 2.0], &[1]);
+        let dir = temp_dir("failing");
+        let workers = Workers {
+            jobs: 2,
+            threads_per_job: 1,
+        };
+        let err = run_shard(
+            &dir,
+            &plan,
+            (1, 1),
+            workers,
+            |key| match key.source() {
+                Some(_) => Err("liquid blew up".into()),
+                None => Ok(()),
+            },
+            |c, _| {
+                assert_eq!(
+                    c.liquid_content, 0.0,
+                    "{} ran without its agglomerate",
+                    c.id
+                );
+                Ok(fake_impact(c))
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("seed 1 wetted at 0.001") && err.contains("liquid blew up"),
+            "{err}"
+        );
+        assert!(
+            plan.cases
+                .iter()
+                .all(|c| c.liquid_content == 0.0 || !is_done(&dir, c))
+        );
+
+        let dir2 = temp_dir("panicking");
+        let err = run_shard(&dir2, &plan, (1, 1), workers, no_preparation, |c, _| {
+            if c.velocity == 2.0 {
+                panic!("assertion in {}", c.id)
+            }
+            Ok(fake_impact(c))
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("panicked") && err.contains("assertion in"),
+            "{err}"
+        );
+        let _ = std::fs::remove_dir_all(dir);
+        let _ = std::fs::remove_dir_all(dir2);
     }
 }

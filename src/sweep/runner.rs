@@ -1,11 +1,12 @@
-//! Runs one sweep case: forms (or reuses) its agglomerate, wets it, throws it at the wall.
+//! Makes a sweep's agglomerates and runs its impacts.
 //!
 //! Agglomerates are cached under `DIR/agglomerates/` (checkpoint files, written atomically),
 //! one dry per seed and one wet per (seed, liquid content), so every velocity of a seed hits
-//! the same agglomerate, as in the thesis. Formation is deterministic, so two shards that
-//! race to form the same agglomerate write identical files.
+//! the same agglomerate, as in the thesis. Within one `sweep run` each is made once, before
+//! its impacts ([`super::run_shard`]); formation and wetting are deterministic, so separate
+//! shards that race to make the same agglomerate write identical files.
 
-use super::{SweepCase, SweepPlan};
+use super::{AgglomerateKey, SweepCase, SweepPlan};
 use crate::agglomerate::formation::{AgglomerateFile, FormationSettings, form};
 use crate::agglomerate::wet::{WetSettings, wet};
 use crate::analysis::Summary;
@@ -20,65 +21,50 @@ pub const IMPACT_GAP: f64 = 1e-6;
 
 type BoxError = Box<dyn std::error::Error>;
 
-fn agglomerate_path(dir: &Path, case: &SweepCase) -> PathBuf {
-    let name = if case.liquid_content == 0.0 {
-        format!("dry_seed{}.agg", case.seed)
+fn agglomerate_path(dir: &Path, key: AgglomerateKey) -> PathBuf {
+    let name = if key.liquid_content == 0.0 {
+        format!("dry_seed{}.agg", key.seed)
     } else {
-        format!("wet{}_seed{}.agg", case.liquid_content, case.seed)
+        format!("wet{}_seed{}.agg", key.liquid_content, key.seed)
     };
     dir.join("agglomerates").join(name)
 }
 
-/// The dry agglomerate of `seed`, formed once.
-fn dry_agglomerate(dir: &Path, plan: &SweepPlan, seed: u64) -> Result<AgglomerateFile, BoxError> {
-    let case = SweepCase {
-        id: String::new(),
-        liquid_content: 0.0,
-        velocity: 0.0,
-        seed,
-    };
-    let path = agglomerate_path(dir, &case);
-    if path.is_file() {
-        let agg: AgglomerateFile = checkpoint::load(&path)?;
-        agg.check_version()?;
-        return Ok(agg);
-    }
-    let settings = FormationSettings {
-        particles: plan.particles,
-        seed,
-        ..FormationSettings::default()
-    };
-    eprintln!(
-        "forming dry agglomerate: {} particles, seed {seed}",
-        plan.particles
-    );
-    let agg = form(&settings, |_, _, _| {})?;
-    checkpoint::save(&path, &agg)?;
-    Ok(agg)
-}
-
-/// The agglomerate a case impacts: dry, or the dry one of its seed wetted.
+/// The agglomerate of `key`, loaded if it exists, otherwise formed (dry) or wetted from
+/// the dry one of its seed, and saved.
 pub fn agglomerate(
     dir: &Path,
     plan: &SweepPlan,
-    case: &SweepCase,
+    key: AgglomerateKey,
 ) -> Result<AgglomerateFile, BoxError> {
-    let dry = dry_agglomerate(dir, plan, case.seed)?;
-    if case.liquid_content == 0.0 {
-        return Ok(dry);
-    }
-    let path = agglomerate_path(dir, case);
+    let path = agglomerate_path(dir, key);
     if path.is_file() {
         let agg: AgglomerateFile = checkpoint::load(&path)?;
         agg.check_version()?;
         return Ok(agg);
     }
-    eprintln!(
-        "wetting seed {} at liquid content {}",
-        case.seed, case.liquid_content
-    );
-    let agg = wet(&dry, &WetSettings::new(case.liquid_content), |_, _| {})?;
+    let clock = std::time::Instant::now();
+    let agg = match key.source() {
+        None => {
+            eprintln!("forming the {key}: {} particles", plan.particles);
+            let settings = FormationSettings {
+                particles: plan.particles,
+                seed: key.seed,
+                ..FormationSettings::default()
+            };
+            form(&settings, |_, _, _| {})?
+        }
+        Some(source) => {
+            let dry = agglomerate(dir, plan, source)?;
+            eprintln!(
+                "wetting the {source} at liquid content {}",
+                key.liquid_content
+            );
+            wet(&dry, &WetSettings::new(key.liquid_content), |_, _| {})?
+        }
+    };
     checkpoint::save(&path, &agg)?;
+    eprintln!("{key}: made in {:.1} s wall", clock.elapsed().as_secs_f64());
     Ok(agg)
 }
 
@@ -91,7 +77,7 @@ pub fn run_case(
     case: &SweepCase,
     out: &Path,
 ) -> Result<Summary, BoxError> {
-    let agg = agglomerate(dir, plan, case)?;
+    let agg = agglomerate(dir, plan, AgglomerateKey::of(case))?;
     let mut impact = Impact::with_integration(
         &agg,
         case.velocity,
