@@ -102,10 +102,11 @@ impl NeighborList {
             members[fill[c]] = i as u32;
             fill[c] += 1;
         }
-        let mut row: Vec<u32> = Vec::new();
-        for i in 0..n {
+        // Row i: the j > i within reach, sorted. Rows are independent; they are built in
+        // parallel for large scenes and joined in i order (the same list either way).
+        let row_of = |i: usize| {
+            let mut row: Vec<u32> = Vec::new();
             let ci = index(&positions[i]);
-            row.clear();
             for dz in -1i64..=1 {
                 for dy in -1i64..=1 {
                     for dx in -1i64..=1 {
@@ -137,10 +138,24 @@ impl NeighborList {
                 }
             }
             row.sort_unstable();
-            self.pairs.extend(row.iter().map(|&j| (i as u32, j)));
+            row.into_iter().map(move |j| (i as u32, j))
+        };
+        if n >= PARALLEL_MIN_PARTICLES && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            self.pairs.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .with_min_len(64)
+                    .flat_map_iter(row_of),
+            );
+        } else {
+            self.pairs.extend((0..n).flat_map(row_of));
         }
     }
 }
+
+/// Particle count from which the rows of the list are built in parallel.
+const PARALLEL_MIN_PARTICLES: usize = 1024;
 
 #[cfg(test)]
 mod tests {
@@ -156,14 +171,24 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let n = 400;
+        // Above PARALLEL_MIN_PARTICLES: the rows are built on 1 and on 3 threads.
+        let n = 1500;
         let positions: Vec<Vec3> = (0..n)
-            .map(|_| Vec3::new(rnd(), rnd(), rnd()) * 600e-6)
+            .map(|_| Vec3::new(rnd(), rnd(), rnd()) * 900e-6)
             .collect();
         let radii: Vec<f64> = (0..n).map(|_| 11e-6 + 33e-6 * rnd()).collect();
         let (range, skin) = (3e-6, 2e-6);
-        let mut list = NeighborList::default();
-        list.build(&positions, &radii, range, skin);
+        let built = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut list = NeighborList::default();
+            pool.install(|| list.build(&positions, &radii, range, skin));
+            list
+        };
+        let list = built(1);
+        assert_eq!(built(3).pairs, list.pairs);
         let mut brute = Vec::new();
         for i in 0..n {
             for j in i + 1..n {

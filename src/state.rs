@@ -54,11 +54,17 @@ impl Particles {
 
     /// Moment of inertia of solid sphere `i`, (2/5) m r² [kg·m²].
     pub fn inertia(&self, i: usize) -> f64 {
-        0.4 * self.mass[i] * self.radius[i] * self.radius[i]
+        sphere_inertia(self.mass[i], self.radius[i])
     }
 
     /// Total mass [kg].
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
     }
+}
+
+/// Moment of inertia of a solid sphere of mass `m` and radius `r`, (2/5) m r² [kg·m²].
+#[inline]
+pub fn sphere_inertia(m: f64, r: f64) -> f64 {
+    0.4 * m * r * r
 }

@@ -94,7 +94,10 @@ fn sharded_and_resumed_sweep_collects_like_one_process() {
         .unwrap();
     assert!(!zero.status.success());
     let zero = String::from_utf8_lossy(&zero.stderr);
-    assert!(zero.contains("--jobs") && zero.contains("[1, 256]"), "{zero}");
+    assert!(
+        zero.contains("--jobs") && zero.contains("[1, 256]"),
+        "{zero}"
+    );
     std::fs::remove_dir_all(jobs).unwrap();
 
     // Collect also drew the figures and the borders into the sweep folder.

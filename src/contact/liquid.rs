@@ -13,6 +13,9 @@ pub struct NoBridge;
 
 impl BridgeModel for NoBridge {
     const BEYOND_CONTACT: bool = false;
+    fn pending(&self, _gap: f64, _history: &ContactHistory) -> bool {
+        false
+    }
     fn update(
         &self,
         _k: &Kinematics,
@@ -96,6 +99,10 @@ impl PendularBridge {
 impl BridgeModel for PendularBridge {
     const BEYOND_CONTACT: bool = true;
 
+    fn pending(&self, gap: f64, history: &ContactHistory) -> bool {
+        life_cycle_pending(gap, history)
+    }
+
     fn update(
         &self,
         k: &Kinematics,
@@ -128,6 +135,15 @@ impl BridgeModel for PendularBridge {
     }
 }
 
+/// Whether [`form_or_rupture`] has anything to do: no bridge and touching (formation), or a
+/// bridge across more than its rupture distance (rupture).
+pub(crate) fn life_cycle_pending(gap: f64, history: &ContactHistory) -> bool {
+    match history.bridge {
+        None => gap <= 0.0,
+        Some(bridge) => gap > bridge.rupture_distance,
+    }
+}
+
 /// The life cycle shared by every constant-volume bridge law: forms at first contact with each
 /// body's share (capped by the free liquid it holds), ruptures when the gap exceeds the
 /// distance `rupture(volume)` fixed at formation, returning each body's share.
@@ -137,9 +153,11 @@ pub(crate) fn form_or_rupture(
     account: &mut LiquidAccount,
     rupture: impl Fn(f64) -> f64,
 ) {
-    let gap = k.gap();
+    if !life_cycle_pending(k.gap(), history) {
+        return;
+    }
     match history.bridge {
-        None if gap <= 0.0 => {
+        None => {
             let from_i = account.share[account.i]
                 .min(account.free[account.i])
                 .max(0.0);
@@ -162,14 +180,13 @@ pub(crate) fn form_or_rupture(
                 rupture_distance: rupture(volume),
             });
         }
-        Some(bridge) if gap > bridge.rupture_distance => {
+        Some(bridge) => {
             account.free[account.i] += bridge.from_i;
             if let Some(j) = account.j {
                 account.free[j] += bridge.from_j;
             }
             history.bridge = None;
         }
-        _ => {}
     }
 }
 
@@ -184,6 +201,10 @@ pub struct ExactBridge;
 
 impl BridgeModel for ExactBridge {
     const BEYOND_CONTACT: bool = true;
+
+    fn pending(&self, gap: f64, history: &ContactHistory) -> bool {
+        life_cycle_pending(gap, history)
+    }
 
     fn update(
         &self,

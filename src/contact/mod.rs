@@ -161,6 +161,10 @@ pub trait RollingModel: Copy + Send + Sync {
 pub trait BridgeModel: Copy + Send + Sync {
     /// Whether a bridge acts across a gap.
     const BEYOND_CONTACT: bool;
+    /// Whether [`BridgeModel::update`] may change `history` or the liquid at surface gap
+    /// `gap` (= [`Kinematics::gap`]); where it is false, `update` is a no-op (so the engine
+    /// can find the events in parallel and run only those in its sequential pass).
+    fn pending(&self, gap: f64, history: &ContactHistory) -> bool;
     /// Forms or ruptures the bridge in `history`, moving liquid through `account`.
     fn update(
         &self,
@@ -226,6 +230,8 @@ pub trait PairLaw: Sync {
     const BEYOND_CONTACT: bool;
     const ADHESIVE: bool;
     const WET: bool;
+    /// Whether [`PairLaw::update_bridge`] may do anything at this gap (false: a no-op).
+    fn bridge_pending(&self, gap: f64, history: &ContactHistory) -> bool;
     /// Bridge life cycle (sequential pass, fixed (i, j) order); a no-op for dry laws.
     fn update_bridge(
         &self,
@@ -257,6 +263,10 @@ where
     const BEYOND_CONTACT: bool = N::BEYOND_CONTACT || B::BEYOND_CONTACT;
     const ADHESIVE: bool = N::ADHESIVE;
     const WET: bool = B::BEYOND_CONTACT;
+
+    fn bridge_pending(&self, gap: f64, history: &ContactHistory) -> bool {
+        self.bridge.pending(gap, history)
+    }
 
     fn update_bridge(
         &self,

@@ -203,6 +203,13 @@ pub struct Simulation {
     pair_history: Vec<ContactHistory>,
     /// Force pass results of `neighbors.pairs[k]` (a reused buffer).
     pair_results: Vec<Option<PairResult>>,
+    /// The parallel accumulation's per-pair sums (a reused buffer).
+    pair_sums: Vec<Option<PairSum>>,
+    /// Each particle's pairs in pair order, for the parallel accumulation (rebuilt with
+    /// the neighbour list).
+    incidence: Incidence,
+    /// Pairs whose bridge forms or ruptures this pass (a reused buffer).
+    bridge_events: Vec<u32>,
     /// History of each particle's wall contact.
     wall_history: Vec<ContactHistory>,
     bridge_share: Vec<f64>,
@@ -305,6 +312,9 @@ impl Simulation {
             neighbors: NeighborList::default(),
             pair_history: Vec::new(),
             pair_results: Vec::new(),
+            pair_sums: Vec::new(),
+            incidence: Incidence::default(),
+            bridge_events: Vec::new(),
             wall_history: vec![ContactHistory::default(); n],
             bridge_share,
             external: ExternalForce::None,
@@ -659,6 +669,8 @@ impl Simulation {
             range,
             skin,
         );
+        self.incidence
+            .build(self.particles.len(), &self.neighbors.pairs);
         // Carry history over: both lists are sorted by (i, j).
         self.pair_history = vec![ContactHistory::default(); self.neighbors.pairs.len()];
         let mut k = 0;
@@ -730,6 +742,9 @@ impl Simulation {
             neighbors,
             pair_history,
             pair_results,
+            pair_sums,
+            incidence,
+            bridge_events,
             wall_history,
             bridge_share,
             external,
@@ -769,11 +784,36 @@ impl Simulation {
         let liquid_params = config.materials.liquid;
         let wall = config.wall;
 
-        // 1. Bridge life cycle.
+        // One thread: the sequential path (the same bits, see the determinism note above).
+        let parallel =
+            neighbors.pairs.len() >= *parallel_min_pairs && rayon::current_num_threads() > 1;
+
+        // 1. Bridge life cycle. In parallel, the pairs with an event (formation, rupture)
+        //    are found first; `update_bridge` is a no-op on the others.
         if L::WET {
-            for (k, &(i, j)) in neighbors.pairs.iter().enumerate() {
+            bridge_events.clear();
+            if parallel {
+                bridge_events.par_extend(
+                    neighbors
+                        .pairs
+                        .par_iter()
+                        .zip(pair_history.par_iter())
+                        .enumerate()
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter(|&(_, (&(i, j), history))| {
+                            law.bridge_pending(bodies.gap(i as usize, j as usize), history)
+                        })
+                        .map(|(k, _)| k as u32),
+                );
+            }
+            let mut update_pair = |k: usize| {
+                let (i, j) = neighbors.pairs[k];
                 let (i, j) = (i as usize, j as usize);
                 let history = &mut pair_history[k];
+                // Most pairs have no event: skip building their kinematics.
+                if !law.bridge_pending(bodies.gap(i, j), history) {
+                    return;
+                }
                 if let Some(c) = bodies.pair(i, j, history.bridge.is_none(), dt) {
                     let mut account = LiquidAccount {
                         free: liquid,
@@ -784,9 +824,30 @@ impl Simulation {
                     let pm = table.particle_particle(material[i], material[j]);
                     law.update_bridge(&c.kin, pm, history, &mut account);
                 }
+            };
+            if parallel {
+                bridge_events.iter().for_each(|&k| update_pair(k as usize));
+            } else {
+                (0..neighbors.pairs.len()).for_each(update_pair);
             }
             if let Some(w) = &wall {
-                for (i, history) in wall_history.iter_mut().enumerate() {
+                if parallel {
+                    bridge_events.clear();
+                    bridge_events.par_extend(
+                        wall_history
+                            .par_iter()
+                            .enumerate()
+                            .with_min_len(PARALLEL_CHUNK)
+                            .filter(|&(i, history)| {
+                                bodies
+                                    .wall(i, w, history.bridge.is_none(), dt)
+                                    .is_some_and(|c| law.bridge_pending(c.kin.gap(), history))
+                            })
+                            .map(|(i, _)| i as u32),
+                    );
+                }
+                let mut update_wall = |i: usize| {
+                    let history = &mut wall_history[i];
                     if let Some(c) = bodies.wall(i, w, history.bridge.is_none(), dt) {
                         let mut account = LiquidAccount {
                             free: liquid,
@@ -797,6 +858,11 @@ impl Simulation {
                         let pm = table.particle_wall(material[i]);
                         law.update_bridge(&c.kin, pm, history, &mut account);
                     }
+                };
+                if parallel {
+                    bridge_events.iter().for_each(|&i| update_wall(i as usize));
+                } else {
+                    (0..n).for_each(update_wall);
                 }
             }
         }
@@ -839,20 +905,26 @@ impl Simulation {
         // Wall contacts (sequential, particle order; accumulated after the pairs).
         wall_results.clear();
         if let Some(w) = &wall {
-            for (i, history) in wall_history.iter_mut().enumerate() {
-                let Some(c) = bodies.wall(i, w, history.is_idle(), dt) else {
-                    continue;
-                };
+            let contact = |(i, history): (usize, &mut ContactHistory)| {
+                let c = bodies.wall(i, w, history.is_idle(), dt)?;
                 let pm = table.particle_wall(material[i]);
                 let f = law.pair(&c.kin, pm, &liquid_params, history);
-                wall_results.push((i as u32, result_of(c, f)));
+                Some((i as u32, result_of(c, f)))
+            };
+            if parallel {
+                wall_results.par_extend(
+                    wall_history
+                        .par_iter_mut()
+                        .enumerate()
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter_map(contact),
+                );
+            } else {
+                wall_results.extend(wall_history.iter_mut().enumerate().filter_map(contact));
             }
         }
         let exponential = integration == ViscousIntegration::ExponentialPerContact;
         let implicit_on = integration.is_implicit();
-        // One thread: the sequential path (the same bits, see the determinism note above).
-        let parallel =
-            neighbors.pairs.len() >= *parallel_min_pairs && rayon::current_num_threads() > 1;
         // 2. Pair forces, each pair touching only its own history.
         let compute = |i: usize, j: usize, history: &mut ContactHistory| -> Option<PairResult> {
             bodies.pair(i, j, history.is_idle(), dt).map(|c| {
@@ -861,10 +933,97 @@ impl Simulation {
                 result_of(c, f)
             })
         };
-        // 3. Accumulation of one contact (j = None: the wall), always in the fixed order:
-        //    pairs in (i, j) order, then wall contacts in particle order.
+        let fill = |((&(i, j), history), out): (
+            (&(u32, u32), &mut ContactHistory),
+            &mut Option<PairResult>,
+        )| {
+            *out = compute(i as usize, j as usize, history);
+        };
+        // 3. Accumulation, always in the fixed order: each particle's pairs in (i, j) order,
+        //    then its wall contact.
         dampers.clear();
         let mut min_dt = f64::INFINITY;
+        let stable_dt = |r: &PairResult| {
+            contact_dt(
+                r.force.stiffness,
+                stability_damping(&r.force, integration),
+                r.reduced_mass,
+            )
+        };
+        // In parallel (without the per-contact exponential update, which needs every
+        // particle's load first): the pair forces into the buffer, then each particle gathers
+        // its pairs in pair order (the sums of the sequential pass, the same bits).
+        let gathered = parallel && !exponential;
+        if gathered {
+            // Each pair's force, built in place (moving whole results costs a memmove
+            // each) with the sequential pass's own expressions (torques as in `apply`).
+            pair_sums.clear();
+            pair_sums.resize(neighbors.pairs.len(), None);
+            min_dt = neighbors
+                .pairs
+                .par_iter()
+                .zip(pair_history.par_iter_mut())
+                .zip(pair_sums.par_iter_mut())
+                .with_min_len(PARALLEL_CHUNK)
+                .filter_map(|((&(i, j), history), out)| {
+                    let (i, j) = (i as usize, j as usize);
+                    let c = bodies.pair(i, j, history.is_idle(), dt)?;
+                    let pm = table.particle_particle(material[i], material[j]);
+                    let pf = law.pair(&c.kin, pm, &liquid_params, history);
+                    let lever = c.kin.normal.cross(&pf.tangential);
+                    *out = Some(PairSum {
+                        force: pf.force,
+                        torque_i: c.lever_i * lever + pf.rolling_torque,
+                        torque_j: c.lever_j * lever - pf.rolling_torque,
+                        viscous_normal: pf.viscous_normal,
+                        normal: c.kin.normal,
+                    });
+                    Some(contact_dt(
+                        pf.stiffness,
+                        stability_damping(&pf, integration),
+                        c.kin.reduced_mass,
+                    ))
+                })
+                .reduce(|| f64::INFINITY, f64::min);
+            let sums = &*pair_sums;
+            if implicit_on {
+                dampers.par_extend(
+                    neighbors
+                        .pairs
+                        .par_iter()
+                        .zip(sums.par_iter())
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter_map(|(&(i, j), s)| {
+                            s.filter(|s| s.viscous_normal > 0.0).map(|s| Damper {
+                                i,
+                                j: Some(j),
+                                c: s.viscous_normal,
+                                normal: s.normal,
+                            })
+                        }),
+                );
+            }
+            force
+                .par_iter_mut()
+                .zip(torque.par_iter_mut())
+                .enumerate()
+                .with_min_len(PARALLEL_CHUNK / 8)
+                .for_each(|(p, (f, t))| {
+                    for &e in incidence.of(p) {
+                        let Some(s) = &sums[(e >> 1) as usize] else {
+                            continue;
+                        };
+                        if e & 1 == 0 {
+                            *f += s.force;
+                            *t += s.torque_i;
+                        } else {
+                            *f -= s.force;
+                            *t += s.torque_j;
+                        }
+                    }
+                });
+        }
+        // One contact (j = None: the wall) at a time.
         let mut apply =
             |i: usize, j: Option<usize>, r: &mut PairResult, counts: &[u32], loads: &[f64]| {
                 if r.force.viscous_normal > 0.0 {
@@ -898,13 +1057,11 @@ impl Simulation {
                     force[j] -= pf.force;
                     torque[j] += r.lever_j * lever - pf.rolling_torque;
                 }
-                min_dt = min_dt.min(contact_dt(
-                    pf.stiffness,
-                    stability_damping(pf, integration),
-                    r.reduced_mass,
-                ));
+                min_dt = min_dt.min(stable_dt(r));
             };
-        if !parallel && !exponential {
+        if gathered {
+            // Done above.
+        } else if !parallel && !exponential {
             // Sequential: accumulate each pair as soon as it is computed (same order, same
             // bits as the buffered path, without the buffer's memory traffic).
             // (Built in place, field by field: moving whole results costs a memmove each.)
@@ -928,12 +1085,6 @@ impl Simulation {
         } else {
             pair_results.clear();
             pair_results.resize(neighbors.pairs.len(), None);
-            let fill = |((&(i, j), history), out): (
-                (&(u32, u32), &mut ContactHistory),
-                &mut Option<PairResult>,
-            )| {
-                *out = compute(i as usize, j as usize, history);
-            };
             if parallel {
                 neighbors
                     .pairs
@@ -1009,14 +1160,27 @@ impl Simulation {
         *contact_stable_dt = min_dt;
     }
 
+    /// Whether the passes run on the rayon pool (results do not depend on it).
+    fn parallel(&self) -> bool {
+        self.neighbors.pairs.len() >= self.parallel_min_pairs && rayon::current_num_threads() > 1
+    }
+
     /// One velocity-Verlet step with rotation; checks for a blow-up afterwards.
     pub fn step(&mut self) -> Result<(), SimulationError> {
+        use rayon::prelude::*;
         let dt = self.config.time_step;
         self.kick(0.5 * dt);
+        let parallel = self.parallel();
         let p = &mut self.particles;
-        for i in 0..p.len() {
-            let v = p.velocity[i];
-            p.position[i] += v * dt;
+        let drift = |(x, v): (&mut Vec3, &Vec3)| *x += v * dt;
+        if parallel {
+            p.position
+                .par_iter_mut()
+                .zip(p.velocity.par_iter())
+                .with_min_len(PARALLEL_CHUNK)
+                .for_each(drift);
+        } else {
+            p.position.iter_mut().zip(p.velocity.iter()).for_each(drift);
         }
         self.evaluate_forces(true);
         self.kick(0.5 * dt);
@@ -1025,55 +1189,92 @@ impl Simulation {
         self.check()
     }
 
-    /// `n` steps; stops at the first blow-up.
+    /// `n` steps; stops at the first blow-up. Called from outside the rayon pool with
+    /// several threads, the steps run on a pool thread: the calling thread would otherwise
+    /// run the sequential parts beside the pool's idle threads, one thread more than cores.
     pub fn run(&mut self, n: u64) -> Result<(), SimulationError> {
-        for _ in 0..n {
-            self.step()?;
+        let steps = |sim: &mut Self| (0..n).try_for_each(|_| sim.step());
+        if rayon::current_thread_index().is_none() && self.parallel() {
+            rayon::scope(|_| steps(self))
+        } else {
+            steps(self)
         }
-        Ok(())
     }
 
     fn kick(&mut self, h: f64) {
-        let p = &mut self.particles;
-        for i in 0..p.len() {
-            let inv_m = 1.0 / p.mass[i];
-            let inv_i = 1.0 / p.inertia(i);
-            let (f, t) = (p.force[i], p.torque[i]);
-            p.velocity[i] += f * (inv_m * h);
-            p.angular_velocity[i] += t * (inv_i * h);
+        use rayon::prelude::*;
+        let parallel = self.parallel();
+        let Particles {
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            radius,
+            mass,
+            ..
+        } = &mut self.particles;
+        let kick = |(i, (v, w)): (usize, (&mut Vec3, &mut Vec3))| {
+            let inv_m = 1.0 / mass[i];
+            let inv_i = 1.0 / crate::state::sphere_inertia(mass[i], radius[i]);
+            *v += force[i] * (inv_m * h);
+            *w += torque[i] * (inv_i * h);
+        };
+        if parallel {
+            velocity
+                .par_iter_mut()
+                .zip(angular_velocity.par_iter_mut())
+                .enumerate()
+                .with_min_len(PARALLEL_CHUNK)
+                .for_each(kick);
+        } else {
+            velocity
+                .iter_mut()
+                .zip(angular_velocity.iter_mut())
+                .enumerate()
+                .for_each(kick);
         }
     }
 
     /// A non-finite state or a particle faster than the runaway limit is a blow-up.
     fn check(&self) -> Result<(), SimulationError> {
+        use rayon::prelude::*;
         let p = &self.particles;
-        for i in 0..p.len() {
-            let finite = p.position[i].iter().all(|c| c.is_finite())
+        let finite = |i: usize| {
+            p.position[i].iter().all(|c| c.is_finite())
                 && p.velocity[i].iter().all(|c| c.is_finite())
-                && p.angular_velocity[i].iter().all(|c| c.is_finite());
-            let reason = if !finite {
-                "non-finite position or velocity".to_string()
-            } else {
-                let speed = p.velocity[i].norm();
-                if speed <= self.max_speed {
-                    continue;
-                }
-                format!(
-                    "runaway kinetic energy: speed {speed:e} m/s exceeds {:e} m/s",
-                    self.max_speed
-                )
-            };
-            return Err(SimulationError::BlowUp {
-                step: self.steps,
-                time: self.time,
-                particle: i,
-                reason,
-                contact: ContactLabel(self.deepest_contact_of(i)),
-                stable_time_step: self.stable_time_step_estimate(),
-                time_step: self.config.time_step,
-            });
-        }
-        Ok(())
+                && p.angular_velocity[i].iter().all(|c| c.is_finite())
+        };
+        // NaN speeds fail `<=` too, so this finds every particle that is not fine.
+        let fine = |i: usize| finite(i) && p.velocity[i].norm() <= self.max_speed;
+        let first_bad = if self.parallel() {
+            (0..p.len())
+                .into_par_iter()
+                .with_min_len(PARALLEL_CHUNK)
+                .find_first(|&i| !fine(i))
+        } else {
+            (0..p.len()).find(|&i| !fine(i))
+        };
+        let Some(i) = first_bad else {
+            return Ok(());
+        };
+        let reason = if !finite(i) {
+            "non-finite position or velocity".to_string()
+        } else {
+            format!(
+                "runaway kinetic energy: speed {:e} m/s exceeds {:e} m/s",
+                p.velocity[i].norm(),
+                self.max_speed
+            )
+        };
+        Err(SimulationError::BlowUp {
+            step: self.steps,
+            time: self.time,
+            particle: i,
+            reason,
+            contact: ContactLabel(self.deepest_contact_of(i)),
+            stable_time_step: self.stable_time_step_estimate(),
+            time_step: self.config.time_step,
+        })
     }
 
     /// The non-idle contact of particle `i` with the largest overlap.
@@ -1188,11 +1389,62 @@ struct PairResult {
     tangential_velocity: Vec3,
 }
 
+/// What the parallel accumulation gathers of one pair: its force on i, the torques on i and
+/// j, and its lubrication damper (c = 0: none).
+#[derive(Debug, Clone, Copy)]
+struct PairSum {
+    force: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+    viscous_normal: f64,
+    normal: Vec3,
+}
+
+/// Items per rayon task in the parallel passes (enough work to amortise a task).
+const PARALLEL_CHUNK: usize = 512;
+
 /// Kinematics of one contact and the lever arms from each centre to the contact point.
 struct ContactGeometry {
     kin: Kinematics,
     lever_i: f64,
     lever_j: f64,
+}
+
+/// Each particle's pairs in pair-list order: entry 2k for pair k seen from its first body,
+/// 2k + 1 from its second. Summing a particle's pair results in this order adds them in the
+/// order the sequential pass does, so the parallel accumulation gives the same bits.
+#[derive(Debug, Clone, Default)]
+struct Incidence {
+    /// Particle p's entries are `entries[start[p]..start[p + 1]]`.
+    start: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Incidence {
+    fn build(&mut self, n: usize, pairs: &[(u32, u32)]) {
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for &(i, j) in pairs {
+            self.start[i as usize + 1] += 1;
+            self.start[j as usize + 1] += 1;
+        }
+        for p in 0..n {
+            self.start[p + 1] += self.start[p];
+        }
+        let mut next = self.start[..n].to_vec();
+        self.entries.clear();
+        self.entries.resize(2 * pairs.len(), 0);
+        for (k, &(i, j)) in pairs.iter().enumerate() {
+            for (body, side) in [(i as usize, 0), (j as usize, 1)] {
+                self.entries[next[body] as usize] = 2 * k as u32 + side;
+                next[body] += 1;
+            }
+        }
+    }
+
+    fn of(&self, p: usize) -> &[u32] {
+        &self.entries[self.start[p] as usize..self.start[p + 1] as usize]
+    }
 }
 
 /// Read-only particle arrays for building contact kinematics.
@@ -1205,6 +1457,15 @@ struct Bodies<'a> {
 }
 
 impl Bodies<'_> {
+    /// Surface gap of particles i and j [m], with the arithmetic of [`Self::pair`] (the same
+    /// bits as its `kin.gap()`).
+    #[inline]
+    fn gap(&self, i: usize, j: usize) -> f64 {
+        let d = self.position[j] - self.position[i];
+        let touch = self.radius[i] + self.radius[j];
+        -(touch - d.norm())
+    }
+
     /// Contact of particles i and j; `None` when `idle` and the surfaces are apart. Lever arms
     /// r − δ/2 put the contact point mid-overlap, so a rigid rotation gives v_rel = 0.
     #[inline]
@@ -1473,13 +1734,132 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_thread_count() {
         for integration in ViscousIntegration::ALL {
-            thread_count_independent(integration);
+            thread_count_independent(LawKind::WetHertzBridge, integration, false);
         }
     }
 
-    fn thread_count_independent(integration: ViscousIntegration) {
+    /// The same on the wall (wall contacts and wall bridges, their events found in
+    /// parallel), dry and wet.
+    #[test]
+    fn results_do_not_depend_on_thread_count_on_the_wall() {
+        for law in [LawKind::DryJkr, LawKind::WetHertzBridge] {
+            thread_count_independent(law, ViscousIntegration::Explicit, true);
+        }
+        thread_count_independent(
+            LawKind::WetHertzBridge,
+            ViscousIntegration::ImplicitGlobalIterative,
+            true,
+        );
+    }
+
+    /// The bridge pass skips pairs by `Bodies::gap`; it must be the kinematics' gap bit for
+    /// bit, or an event could be missed or delayed.
+    #[test]
+    fn gap_is_the_pair_kinematics_gap() {
+        let sim = cloud(LawKind::WetHertzBridge);
+        let p = &sim.particles;
+        let bodies = Bodies {
+            position: &p.position,
+            velocity: &p.velocity,
+            angular_velocity: &p.angular_velocity,
+            radius: &p.radius,
+            mass: &p.mass,
+        };
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let c = bodies.pair(i, j, false, 1e-10).unwrap();
+                assert_eq!(bodies.gap(i, j).to_bits(), c.kin.gap().to_bits(), "{i} {j}");
+            }
+        }
+    }
+
+    /// Bridges forming and rupturing, between particles and on the wall, found in
+    /// parallel and applied in order: the same bits as the sequential pass.
+    #[test]
+    fn bridge_events_do_not_depend_on_thread_count() {
+        // Groups 200 µm apart along x: pairs closing (formation), pairs separating from
+        // 50 nm overlap (rupture), particles falling onto the wall and leaving it.
+        let mut p = Particles::default();
+        let (mut closing, mut separating) = (Vec::new(), Vec::new());
+        let (mut falling, mut leaving) = (Vec::new(), Vec::new());
+        for g in 0..8 {
+            let x = g as f64 * 200e-6;
+            let (r1, r2) = (15e-6 + g as f64 * 1e-6, 20e-6);
+            let z = 100e-6;
+            let gap = 0.2e-6 * (g + 1) as f64;
+            let a = p.len();
+            p.push(Vec3::new(x, 0.0, z), r1, 2500.0, 0);
+            p.push(Vec3::new(x + r1 + r2 + gap, 0.0, z), r2, 2500.0, 0);
+            p.velocity[a] = Vec3::new(1.0, 0.0, 0.0);
+            p.velocity[a + 1] = Vec3::new(-1.0, 0.0, 0.0);
+            closing.push((a, a + 1));
+            let b = p.len();
+            p.push(Vec3::new(x, 300e-6, z), r1, 2500.0, 0);
+            p.push(Vec3::new(x + r1 + r2 - 50e-9, 300e-6, z), r2, 2500.0, 0);
+            p.velocity[b] = Vec3::new(-3.0, 0.0, 0.0);
+            p.velocity[b + 1] = Vec3::new(3.0, 0.0, 0.0);
+            separating.push((b, b + 1));
+            let c = p.len();
+            p.push(Vec3::new(x, 600e-6, r1 + gap), r1, 2500.0, 0);
+            p.velocity[c] = Vec3::new(0.0, 0.0, -1.0);
+            p.push(Vec3::new(x, 900e-6, r1 - 50e-9), r1, 2500.0, 0);
+            p.velocity[c + 1] = Vec3::new(0.0, 0.0, 5.0);
+            falling.push(c);
+            leaving.push(c + 1);
+        }
+        let run = |threads: usize| {
+            let mut config = SimConfig::new(LawKind::WetHertzBridge, 2e-10);
+            config.wall = Some(Wall::new(Vec3::zeros(), Vec3::z()).unwrap());
+            // Water's viscosity: the lubrication would stop the separating pairs otherwise.
+            config.materials.liquid.viscosity = 1e-3;
+            let mut sim = Simulation::new(config, p.clone()).unwrap();
+            sim.set_liquid_content(0.01).unwrap();
+            sim.evaluate_forces(false);
+            sim.set_parallel_min_pairs(0);
+            let bridged = |sim: &Simulation, &(i, j): &(usize, usize)| {
+                sim.pair_history(i, j).is_some_and(|h| h.bridge.is_some())
+            };
+            let on_wall = |sim: &Simulation, k: usize| {
+                sim.wall_history(k).is_some_and(|h| h.bridge.is_some())
+            };
+            assert!(separating.iter().all(|ij| bridged(&sim, ij)));
+            assert!(!closing.iter().any(|ij| bridged(&sim, ij)));
+            assert!(leaving.iter().all(|&k| on_wall(&sim, k)));
+            assert!(!falling.iter().any(|&k| on_wall(&sim, k)));
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| sim.run(20_000).unwrap());
+            assert!(closing.iter().all(|ij| bridged(&sim, ij)), "formed");
+            assert!(!separating.iter().any(|ij| bridged(&sim, ij)), "ruptured");
+            assert!(
+                falling.iter().all(|&k| on_wall(&sim, k)),
+                "formed on the wall"
+            );
+            assert!(!leaving.iter().any(|&k| on_wall(&sim, k)), "left the wall");
+            digest(&sim)
+        };
+        let serial = run(1);
+        assert_eq!(serial, run(2));
+        assert_eq!(serial, run(3));
+    }
+
+    fn thread_count_independent(law: LawKind, integration: ViscousIntegration, on_wall: bool) {
         let run = |threads: Option<usize>| {
-            let mut sim = cloud(LawKind::WetHertzBridge);
+            let mut sim = cloud(law);
+            if on_wall {
+                // The bottom layer (the first 9) 50 nm into the wall, everything moving at
+                // it at 1 m/s.
+                let p = &mut sim.particles;
+                for k in 0..p.len() {
+                    if k < 9 {
+                        p.position[k].z = p.radius[k] - 50e-9;
+                    }
+                    p.velocity[k].z -= 1.0;
+                }
+                sim.evaluate_forces(false);
+            }
             sim.set_viscous_integration(integration);
             match threads {
                 None => sim.set_parallel_min_pairs(usize::MAX),
@@ -1489,13 +1869,24 @@ mod tests {
                 .num_threads(threads.unwrap_or(1))
                 .build()
                 .unwrap();
-            pool.install(|| sim.run(4000).unwrap());
+            let mut most_on_wall = 0;
+            for _ in 0..40 {
+                pool.install(|| sim.run(100).unwrap());
+                let on = sim
+                    .contacts()
+                    .filter(|(id, _)| matches!(id, ContactId::Wall(_)));
+                most_on_wall = most_on_wall.max(on.count());
+            }
             assert!(!sim.bonds().is_empty());
+            assert!(
+                !on_wall || most_on_wall >= 5,
+                "{law:?}: {most_on_wall} on the wall"
+            );
             digest(&sim)
         };
         let serial = run(None);
-        assert_eq!(serial, run(Some(1)));
-        assert_eq!(serial, run(Some(3)));
+        assert_eq!(serial, run(Some(1)), "{law:?} {integration:?}");
+        assert_eq!(serial, run(Some(3)), "{law:?} {integration:?}");
     }
 
     #[test]
