@@ -1167,26 +1167,16 @@ impl Simulation {
 
     /// One velocity-Verlet step with rotation; checks for a blow-up afterwards.
     pub fn step(&mut self) -> Result<(), SimulationError> {
-        use rayon::prelude::*;
         let dt = self.config.time_step;
-        self.kick(0.5 * dt);
-        let parallel = self.parallel();
-        let p = &mut self.particles;
-        let drift = |(x, v): (&mut Vec3, &Vec3)| *x += v * dt;
-        if parallel {
-            p.position
-                .par_iter_mut()
-                .zip(p.velocity.par_iter())
-                .with_min_len(PARALLEL_CHUNK)
-                .for_each(drift);
-        } else {
-            p.position.iter_mut().zip(p.velocity.iter()).for_each(drift);
-        }
+        self.kick(0.5 * dt, dt, false);
         self.evaluate_forces(true);
-        self.kick(0.5 * dt);
+        let bad = self.kick(0.5 * dt, 0.0, true);
         self.time += dt;
         self.steps += 1;
-        self.check()
+        match bad {
+            None => Ok(()),
+            Some(i) => Err(self.blow_up(i)),
+        }
     }
 
     /// `n` steps; stops at the first blow-up. Called from outside the rayon pool with
@@ -1201,10 +1191,15 @@ impl Simulation {
         }
     }
 
-    fn kick(&mut self, h: f64) {
+    /// Half kick by `h` of every particle, then (`drift` ≠ 0) the drift x += v·drift, one
+    /// particle at a time (each reads only its own force: the same bits as pass after pass).
+    /// With `check`, returns the first particle that is not fine ([`particle_fine`]).
+    fn kick(&mut self, h: f64, drift: f64, check: bool) -> Option<usize> {
         use rayon::prelude::*;
         let parallel = self.parallel();
+        let max_speed = self.max_speed;
         let Particles {
+            position,
             velocity,
             angular_velocity,
             force,
@@ -1213,51 +1208,44 @@ impl Simulation {
             mass,
             ..
         } = &mut self.particles;
-        let kick = |(i, (v, w)): (usize, (&mut Vec3, &mut Vec3))| {
+        type Body<'a> = ((&'a mut Vec3, &'a mut Vec3), &'a mut Vec3);
+        let one = |(i, ((x, v), w)): (usize, Body)| {
             let inv_m = 1.0 / mass[i];
             let inv_i = 1.0 / crate::state::sphere_inertia(mass[i], radius[i]);
             *v += force[i] * (inv_m * h);
             *w += torque[i] * (inv_i * h);
+            if drift != 0.0 {
+                *x += *v * drift;
+            }
+            (check && !particle_fine(x, v, w, max_speed)).then_some(i)
         };
         if parallel {
-            velocity
+            position
                 .par_iter_mut()
+                .zip(velocity.par_iter_mut())
                 .zip(angular_velocity.par_iter_mut())
                 .enumerate()
                 .with_min_len(PARALLEL_CHUNK)
-                .for_each(kick);
+                .filter_map(one)
+                .min()
         } else {
-            velocity
+            position
                 .iter_mut()
+                .zip(velocity.iter_mut())
                 .zip(angular_velocity.iter_mut())
                 .enumerate()
-                .for_each(kick);
+                .filter_map(one)
+                .min()
         }
     }
 
-    /// A non-finite state or a particle faster than the runaway limit is a blow-up.
-    fn check(&self) -> Result<(), SimulationError> {
-        use rayon::prelude::*;
+    /// The blow-up report of particle `i`: why, its deepest contact, a stable step.
+    fn blow_up(&self, i: usize) -> SimulationError {
         let p = &self.particles;
-        let finite = |i: usize| {
-            p.position[i].iter().all(|c| c.is_finite())
-                && p.velocity[i].iter().all(|c| c.is_finite())
-                && p.angular_velocity[i].iter().all(|c| c.is_finite())
-        };
-        // NaN speeds fail `<=` too, so this finds every particle that is not fine.
-        let fine = |i: usize| finite(i) && p.velocity[i].norm() <= self.max_speed;
-        let first_bad = if self.parallel() {
-            (0..p.len())
-                .into_par_iter()
-                .with_min_len(PARALLEL_CHUNK)
-                .find_first(|&i| !fine(i))
-        } else {
-            (0..p.len()).find(|&i| !fine(i))
-        };
-        let Some(i) = first_bad else {
-            return Ok(());
-        };
-        let reason = if !finite(i) {
+        let finite = [p.position[i], p.velocity[i], p.angular_velocity[i]]
+            .iter()
+            .all(|v| v.iter().all(|c| c.is_finite()));
+        let reason = if !finite {
             "non-finite position or velocity".to_string()
         } else {
             format!(
@@ -1266,7 +1254,7 @@ impl Simulation {
                 self.max_speed
             )
         };
-        Err(SimulationError::BlowUp {
+        SimulationError::BlowUp {
             step: self.steps,
             time: self.time,
             particle: i,
@@ -1274,7 +1262,7 @@ impl Simulation {
             contact: ContactLabel(self.deepest_contact_of(i)),
             stable_time_step: self.stable_time_step_estimate(),
             time_step: self.config.time_step,
-        })
+        }
     }
 
     /// The non-idle contact of particle `i` with the largest overlap.
@@ -1408,6 +1396,12 @@ struct ContactGeometry {
     kin: Kinematics,
     lever_i: f64,
     lever_j: f64,
+}
+
+/// A particle is fine while its state is finite and its speed at most `max_speed` (a NaN
+/// speed fails the comparison too); otherwise the step is a blow-up.
+fn particle_fine(x: &Vec3, v: &Vec3, w: &Vec3, max_speed: f64) -> bool {
+    [x, v, w].iter().all(|u| u.iter().all(|c| c.is_finite())) && v.norm() <= max_speed
 }
 
 /// Each particle's pairs in pair-list order: entry 2k for pair k seen from its first body,
