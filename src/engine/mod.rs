@@ -726,11 +726,13 @@ impl Simulation {
     }
 
     /// The pair loop, monomorphised once per law of [`LawKind`]. Three passes:
-    /// 1. bridge life cycle, sequential in (i, j) order then wall contacts in particle order
-    ///    (liquid moves between bodies here, so the order is fixed);
+    /// 1. bridge life cycle, applied in (i, j) order then wall contacts in particle order
+    ///    (liquid moves between bodies here, so the order is fixed); in parallel, the
+    ///    contacts with an event are found first, from their gap;
     /// 2. pair forces, each pair touching only its own history (in parallel above
-    ///    [`PARALLEL_MIN_PAIRS`] candidate pairs);
-    /// 3. accumulation into the particles in (i, j) order, then the wall contacts.
+    ///    [`PARALLEL_MIN_PAIRS`] candidate pairs and more than one thread);
+    /// 3. accumulation into the particles in (i, j) order, then the wall contacts (in
+    ///    parallel, each particle gathers its own pairs in that order: [`Incidence`]).
     ///
     /// The result is the same bit for bit whatever the thread count.
     fn accumulate<L: PairLaw>(&mut self, law: &L, dt: f64) {
@@ -902,7 +904,8 @@ impl Simulation {
             normal_velocity: c.kin.normal_velocity(),
             tangential_velocity: c.kin.tangential_velocity(),
         };
-        // Wall contacts (sequential, particle order; accumulated after the pairs).
+        // Wall contacts, each touching only its own history (kept in particle order;
+        // accumulated after the pairs).
         wall_results.clear();
         if let Some(w) = &wall {
             let contact = |(i, history): (usize, &mut ContactHistory)| {
