@@ -104,8 +104,8 @@ impl NeighborList {
         }
         // Row i: the j > i within reach, sorted. Rows are independent; they are built in
         // parallel for large scenes and joined in i order (the same list either way).
-        let row_of = |i: usize| {
-            let mut row: Vec<u32> = Vec::new();
+        let fill_row = |i: usize, row: &mut Vec<u32>| {
+            row.clear();
             let ci = index(&positions[i]);
             for dz in -1i64..=1 {
                 for dy in -1i64..=1 {
@@ -138,18 +138,22 @@ impl NeighborList {
                 }
             }
             row.sort_unstable();
-            row.into_iter().map(move |j| (i as u32, j))
         };
         if n >= PARALLEL_MIN_PARTICLES && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
-            self.pairs.par_extend(
-                (0..n)
-                    .into_par_iter()
-                    .with_min_len(64)
-                    .flat_map_iter(row_of),
-            );
+            self.pairs
+                .par_extend((0..n).into_par_iter().with_min_len(64).flat_map_iter(|i| {
+                    let mut row = Vec::new();
+                    fill_row(i, &mut row);
+                    row.into_iter().map(move |j| (i as u32, j))
+                }));
         } else {
-            self.pairs.extend((0..n).flat_map(row_of));
+            // One row buffer for all (no allocation per particle).
+            let mut row = Vec::new();
+            for i in 0..n {
+                fill_row(i, &mut row);
+                self.pairs.extend(row.iter().map(|&j| (i as u32, j)));
+            }
         }
     }
 }

@@ -107,8 +107,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         plan.particles
     );
     // One task per core: the cases are independent and each is deterministic.
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    run_all(&dir, &plan, (1, 1), sweep::Workers::sharing_cores(cores))?;
+    run_all(&dir, &plan, (1, 1), sweep::Workers::one_per_core())?;
     write_collected(&dir, &plan)?;
     let _ = writeln!(
         index,

@@ -205,8 +205,8 @@ pub struct Simulation {
     pair_results: Vec<Option<PairResult>>,
     /// The parallel accumulation's per-pair sums (a reused buffer).
     pair_sums: Vec<Option<PairSum>>,
-    /// Each particle's pairs in pair order, for the parallel accumulation (rebuilt with
-    /// the neighbour list).
+    /// Each particle's pairs in pair order, for the parallel accumulation (rebuilt after
+    /// the neighbour list, when the parallel path runs).
     incidence: Incidence,
     /// Pairs whose bridge forms or ruptures this pass (a reused buffer).
     bridge_events: Vec<u32>,
@@ -669,8 +669,6 @@ impl Simulation {
             range,
             skin,
         );
-        self.incidence
-            .build(self.particles.len(), &self.neighbors.pairs);
         // Carry history over: both lists are sorted by (i, j).
         self.pair_history = vec![ContactHistory::default(); self.neighbors.pairs.len()];
         let mut k = 0;
@@ -737,6 +735,8 @@ impl Simulation {
     /// The result is the same bit for bit whatever the thread count.
     fn accumulate<L: PairLaw>(&mut self, law: &L, dt: f64) {
         use rayon::prelude::*;
+        // One thread: the sequential path (the same bits, see the determinism note above).
+        let parallel = self.parallel();
         let Simulation {
             particles,
             table,
@@ -751,7 +751,6 @@ impl Simulation {
             bridge_share,
             external,
             contact_stable_dt,
-            parallel_min_pairs,
             viscous_integration,
             implicit,
             wall_results,
@@ -785,10 +784,6 @@ impl Simulation {
         };
         let liquid_params = config.materials.liquid;
         let wall = config.wall;
-
-        // One thread: the sequential path (the same bits, see the determinism note above).
-        let parallel =
-            neighbors.pairs.len() >= *parallel_min_pairs && rayon::current_num_threads() > 1;
 
         // 1. Bridge life cycle. In parallel, the pairs with an event (formation, rupture)
         //    are found first; `update_bridge` is a no-op on the others.
@@ -946,11 +941,11 @@ impl Simulation {
         //    then its wall contact.
         dampers.clear();
         let mut min_dt = f64::INFINITY;
-        let stable_dt = |r: &PairResult| {
+        let stable_dt = |pf: &crate::contact::PairForce, reduced_mass: f64| {
             contact_dt(
-                r.force.stiffness,
-                stability_damping(&r.force, integration),
-                r.reduced_mass,
+                pf.stiffness,
+                stability_damping(pf, integration),
+                reduced_mass,
             )
         };
         // In parallel (without the per-contact exponential update, which needs every
@@ -958,6 +953,7 @@ impl Simulation {
         // its pairs in pair order (the sums of the sequential pass, the same bits).
         let gathered = parallel && !exponential;
         if gathered {
+            incidence.update(n, neighbors);
             // Each pair's force, built in place (moving whole results costs a memmove
             // each) with the sequential pass's own expressions (torques as in `apply`).
             pair_sums.clear();
@@ -981,11 +977,7 @@ impl Simulation {
                         viscous_normal: pf.viscous_normal,
                         normal: c.kin.normal,
                     });
-                    Some(contact_dt(
-                        pf.stiffness,
-                        stability_damping(&pf, integration),
-                        c.kin.reduced_mass,
-                    ))
+                    Some(stable_dt(&pf, c.kin.reduced_mass))
                 })
                 .reduce(|| f64::INFINITY, f64::min);
             let sums = &*pair_sums;
@@ -1060,7 +1052,7 @@ impl Simulation {
                     force[j] -= pf.force;
                     torque[j] += r.lever_j * lever - pf.rolling_torque;
                 }
-                min_dt = min_dt.min(stable_dt(r));
+                min_dt = min_dt.min(stable_dt(pf, r.reduced_mass));
             };
         if gathered {
             // Done above.
@@ -1171,9 +1163,9 @@ impl Simulation {
     /// One velocity-Verlet step with rotation; checks for a blow-up afterwards.
     pub fn step(&mut self) -> Result<(), SimulationError> {
         let dt = self.config.time_step;
-        self.kick(0.5 * dt, dt, false);
+        self.kick(0.5 * dt, Some(dt), false);
         self.evaluate_forces(true);
-        let bad = self.kick(0.5 * dt, 0.0, true);
+        let bad = self.kick(0.5 * dt, None, true);
         self.time += dt;
         self.steps += 1;
         match bad {
@@ -1194,10 +1186,10 @@ impl Simulation {
         }
     }
 
-    /// Half kick by `h` of every particle, then (`drift` ≠ 0) the drift x += v·drift, one
+    /// Half kick by `h` of every particle, then (with `drift`) the drift x += v·drift, one
     /// particle at a time (each reads only its own force: the same bits as pass after pass).
     /// With `check`, returns the first particle that is not fine ([`particle_fine`]).
-    fn kick(&mut self, h: f64, drift: f64, check: bool) -> Option<usize> {
+    fn kick(&mut self, h: f64, drift: Option<f64>, check: bool) -> Option<usize> {
         use rayon::prelude::*;
         let parallel = self.parallel();
         let max_speed = self.max_speed;
@@ -1217,8 +1209,8 @@ impl Simulation {
             let inv_i = 1.0 / crate::state::sphere_inertia(mass[i], radius[i]);
             *v += force[i] * (inv_m * h);
             *w += torque[i] * (inv_i * h);
-            if drift != 0.0 {
-                *x += *v * drift;
+            if let Some(dt) = drift {
+                *x += *v * dt;
             }
             (check && !particle_fine(x, v, w, max_speed)).then_some(i)
         };
@@ -1415,9 +1407,19 @@ struct Incidence {
     /// Particle p's entries are `entries[start[p]..start[p + 1]]`.
     start: Vec<u32>,
     entries: Vec<u32>,
+    /// The neighbour list build it was made from ([`NeighborList::builds`]).
+    built_from: Option<u64>,
 }
 
 impl Incidence {
+    /// Rebuilds it if the neighbour list changed since (only the parallel path needs it).
+    fn update(&mut self, n: usize, neighbors: &NeighborList) {
+        if self.built_from != Some(neighbors.builds) {
+            self.build(n, &neighbors.pairs);
+            self.built_from = Some(neighbors.builds);
+        }
+    }
+
     fn build(&mut self, n: usize, pairs: &[(u32, u32)]) {
         self.start.clear();
         self.start.resize(n + 1, 0);

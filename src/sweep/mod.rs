@@ -210,25 +210,34 @@ impl std::fmt::Display for AgglomerateKey {
 pub struct Workers {
     /// Tasks run at once (agglomerates formed or wetted, impacts), each on its own thread.
     pub jobs: usize,
-    /// Threads of each task's rayon pool (results do not depend on it).
-    pub threads_per_job: usize,
+    /// Threads of each task's own rayon pool; `None`: the pool of the caller (results
+    /// do not depend on it).
+    pub threads_per_job: Option<usize>,
 }
 
 impl Workers {
     /// One task at a time on the current rayon pool's threads.
     pub const SEQUENTIAL: Workers = Workers {
         jobs: 1,
-        threads_per_job: 0,
+        threads_per_job: None,
     };
 
     /// `jobs` tasks at once sharing the machine's cores (at least one thread each).
     pub fn sharing_cores(jobs: usize) -> Workers {
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         Workers {
             jobs: jobs.max(1),
-            threads_per_job: (cores / jobs.max(1)).max(1),
+            threads_per_job: Some((cores() / jobs.max(1)).max(1)),
         }
     }
+
+    /// One single-threaded task per core.
+    pub fn one_per_core() -> Workers {
+        Workers::sharing_cores(cores())
+    }
+}
+
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// A task of a shard: make an agglomerate, or run an impact (plan index).
@@ -236,6 +245,15 @@ impl Workers {
 enum Task {
     Prepare(usize),
     Impact(usize),
+}
+
+/// What a free worker does next.
+enum Next {
+    Run(Task),
+    /// Nothing is ready: wait for a running task to end.
+    Wait,
+    /// Every task is done, or one failed.
+    Finished,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,27 +279,30 @@ impl Schedule {
 
     /// The next task by priority, marked running: agglomerates first (they gate the
     /// impacts; the wettings are the long ones), then impacts in plan order whose
-    /// agglomerate exists. `None` with `finished` false means "wait".
-    fn next(&mut self, plan: &SweepPlan) -> (Option<Task>, bool) {
+    /// agglomerate exists.
+    fn next(&mut self, plan: &SweepPlan) -> Next {
         if self.failure.is_some() {
-            return (None, true);
+            return Next::Finished;
         }
         let ready = |s: &Self, key: AgglomerateKey| key.source().is_none_or(|k| s.key_done(k));
         if let Some(i) = (0..self.keys.len())
             .find(|&i| self.keys[i].1 == Progress::Waiting && ready(self, self.keys[i].0))
         {
             self.keys[i].1 = Progress::Running;
-            return (Some(Task::Prepare(i)), false);
+            return Next::Run(Task::Prepare(i));
         }
         if let Some(i) = (0..self.cases.len()).find(|&i| {
             self.cases[i].1 == Progress::Waiting
                 && self.key_done(AgglomerateKey::of(&plan.cases[self.cases[i].0]))
         }) {
             self.cases[i].1 = Progress::Running;
-            return (Some(Task::Impact(self.cases[i].0)), false);
+            return Next::Run(Task::Impact(self.cases[i].0));
         }
-        let finished = self.cases.iter().all(|&(_, p)| p == Progress::Done);
-        (None, finished)
+        if self.cases.iter().all(|&(_, p)| p == Progress::Done) {
+            Next::Finished
+        } else {
+            Next::Wait
+        }
     }
 }
 
@@ -357,9 +378,9 @@ pub fn run_shard(
                 let mut s = schedule.lock().unwrap();
                 loop {
                     match s.next(plan) {
-                        (Some(task), _) => break task,
-                        (None, true) => return,
-                        (None, false) => s = changed.wait(s).unwrap(),
+                        Next::Run(task) => break task,
+                        Next::Finished => return,
+                        Next::Wait => s = changed.wait(s).unwrap(),
                     }
                 }
             };
@@ -393,15 +414,15 @@ pub fn run_shard(
     std::thread::scope(|scope| {
         for _ in 0..workers.jobs.max(1) {
             scope.spawn(|| {
-                if workers.threads_per_job == 0 {
-                    return worker();
-                }
-                match rayon::ThreadPoolBuilder::new()
-                    .num_threads(workers.threads_per_job)
-                    .build()
-                {
-                    Ok(pool) => pool.install(worker),
-                    Err(_) => worker(),
+                let pool = workers.threads_per_job.and_then(|threads| {
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .ok()
+                });
+                match pool {
+                    Some(pool) => pool.install(worker),
+                    None => worker(),
                 }
             });
         }
@@ -638,7 +659,7 @@ mod tests {
         let parallel = temp_dir("three-workers");
         let workers = Workers {
             jobs: 3,
-            threads_per_job: 2,
+            threads_per_job: Some(2),
         };
         let made = Mutex::new(Vec::<AgglomerateKey>::new());
         let ran = run_shard(
@@ -686,7 +707,7 @@ mod tests {
         let dir = temp_dir("failing");
         let workers = Workers {
             jobs: 2,
-            threads_per_job: 1,
+            threads_per_job: Some(1),
         };
         let err = run_shard(
             &dir,
