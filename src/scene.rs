@@ -211,6 +211,7 @@ impl Scene {
             materials,
             wall,
             law: self.law,
+            conventions: self.law.preset_conventions(),
             time_step: self.time_step,
         };
         let mut sim = Simulation::new(config, particles)?;

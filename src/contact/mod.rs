@@ -13,10 +13,14 @@
 //! positive when the bodies approach. A scalar normal force is positive when repulsive; the
 //! force on i is −F_n n + F_t (and its opposite on j).
 
+pub mod conventions;
 pub mod liquid;
 pub mod normal;
 pub mod tangential;
 
+pub use conventions::{
+    BridgeForce, BridgeRupture, ContactForceRadius, Conventions, FrictionLimit, JkrBreak,
+};
 pub use liquid::{ExactBridge, NaseViscous, NoBridge, NoViscous, PendularBridge};
 pub use normal::{Hertz, Jkr, JkrGeometry, JkrNetLimit};
 pub use tangential::{ConstantTorque, ConstantTorqueTwisting, Mindlin, NoFriction, NoRolling};

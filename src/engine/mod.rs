@@ -34,8 +34,8 @@ use viscous::{Damper, ImplicitSolver, exponential_damping};
 
 use crate::contact::JkrGeometry;
 use crate::contact::{
-    ContactHistory, Kinematics, LawKind, LawVisitor, LiquidAccount, PairLaw, PendularBridge,
-    dispatch,
+    ContactHistory, Conventions, Kinematics, LawKind, LawVisitor, LiquidAccount, PairLaw,
+    PendularBridge, dispatch,
 };
 use crate::error::{InputError, check};
 use crate::material::{Materials, PairMaterial, PairTable, reduced_mass, reduced_radius};
@@ -80,6 +80,8 @@ pub struct SimConfig {
     pub materials: Materials,
     pub wall: Option<Wall>,
     pub law: LawKind,
+    /// The law's conventions (options of its sub-models; [`LawKind::preset_conventions`]).
+    pub conventions: Conventions,
     /// Fixed time step [s].
     pub time_step: f64,
 }
@@ -91,6 +93,7 @@ impl SimConfig {
             materials: Materials::table_3_1(),
             wall: None,
             law,
+            conventions: law.preset_conventions(),
             time_step,
         }
     }

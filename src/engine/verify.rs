@@ -156,6 +156,7 @@ pub fn pair(
         materials,
         wall: None,
         law,
+        conventions: law.preset_conventions(),
         time_step: dt,
     };
     Simulation::new(config, p).expect("valid verification scene")
@@ -180,6 +181,7 @@ pub fn on_wall(
             normal: Vec3::z(),
         }),
         law,
+        conventions: law.preset_conventions(),
         time_step: dt,
     };
     Simulation::new(config, p).expect("valid verification scene")
@@ -1084,6 +1086,7 @@ fn bridges(rows: &mut Vec<Row>) {
         materials: Materials::table_3_1(),
         wall: None,
         law: LawKind::WetHertzBridgeStatic,
+        conventions: LawKind::WetHertzBridgeStatic.preset_conventions(),
         time_step: 1e-10,
     };
     let mut sim = Simulation::new(config, p).unwrap();

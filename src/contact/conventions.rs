@@ -1,0 +1,137 @@
+//! Modelling conventions the thesis does not print, as options of the composed sub-models.
+//!
+//! Each is a reading of the thesis that moves the regime map (docs/model.md, "Conventions").
+//! [`Conventions::default`] is the thesis as stated; a [`LawKind`] preset may start from other
+//! choices ([`LawKind::preset_conventions`]), and a scene file may override any of them.
+
+use super::LawKind;
+use serde::{Deserialize, Serialize};
+
+/// Which normal force the JKR Coulomb (sliding) and rolling limits scale with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionLimit {
+    /// |F + 2F_c| (Thornton & Yin 1991): F the total normal force, F_c the pull-off force.
+    #[default]
+    TotalPlusPullOff,
+    /// The net normal force |F|.
+    Net,
+    /// The elastic Hertz part alone, (4/3)E*√(R*δ)δ, zero for δ ≤ 0 (LIGGGHTS-family JKR codes).
+    ElasticHertz,
+    /// |F_elastic + 2F_c|, the JKR elastic force without the dashpot (LAMMPS granular `jkr`).
+    ElasticPlusPullOff,
+}
+
+/// Where an attached JKR contact breaks when pulled apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JkrBreak {
+    /// JKR's critical (displacement-controlled) overlap δ_c < 0, where dδ/da = 0.
+    #[default]
+    CriticalOverlap,
+    /// Zero overlap: no necking; the contact breaks as soon as the surfaces separate.
+    ZeroOverlap,
+    /// The overlap of maximum tension (force-controlled pull-off, F = −F_c at a = a0/4^{1/3}),
+    /// as LAMMPS's granular `jkr` does.
+    MaxTension,
+}
+
+/// The radius R of the in-contact capillary force 2πRγ cos θ (eq 60).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactForceRadius {
+    /// Eq 45's capillary radius R = 2R_iR_j/(R_i + R_j) = 2R*.
+    #[default]
+    Capillary,
+    /// The reduced radius R* (eq 60 prints "R_eff", the symbol eqs 4–15 use for R*).
+    Reduced,
+}
+
+/// The static capillary force of a bridge across a gap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BridgeForce {
+    /// Rabinovich et al. 2005 closed forms (eqs 33, 43).
+    #[default]
+    Rabinovich,
+    /// The exact Young–Laplace solution, interpolated in capdem's built-in table.
+    Exact,
+}
+
+/// The rupture distance of a bridge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BridgeRupture {
+    /// Willett et al. 2000 (eqs 52, 53).
+    #[default]
+    Willett,
+    /// Lian et al. 1993 (eq 51).
+    Lian,
+    /// The exact Young–Laplace fold, from capdem's built-in table.
+    Exact,
+}
+
+/// Every convention a contact law can be run with. Options that a law's sub-models do not have
+/// (a JKR option on a Hertz law) are ignored by that law; a scene that sets one is refused
+/// ([`crate::scene`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Conventions {
+    /// JKR: the normal force behind the sliding and rolling limits.
+    pub friction_limit: FrictionLimit,
+    /// JKR: whether the normal dashpot acts in tension (δ < 0, necking).
+    pub dashpot_in_tension: bool,
+    /// JKR: whether the tangential spring and the rolling torque act in tension (δ < 0).
+    pub tangential_in_tension: bool,
+    /// JKR: where an attached contact breaks.
+    pub jkr_break: JkrBreak,
+    /// Wet: whether the viscous (lubrication) force acts while the solids overlap (at H_min).
+    pub viscous_in_overlap: bool,
+    /// Wet: the radius of the in-contact capillary force (eq 60).
+    pub contact_force_radius: ContactForceRadius,
+    /// Wet: the capillary force across a gap.
+    pub bridge_force: BridgeForce,
+    /// Wet: the rupture distance.
+    pub bridge_rupture: BridgeRupture,
+}
+
+impl Conventions {
+    /// The thesis as stated: Thornton & Yin limits, dashpot, spring and rolling torque active in
+    /// tension, break at JKR's critical overlap; viscous force in overlap, eq 45's radius in
+    /// eq 60, Rabinovich force, Willett rupture.
+    pub const THESIS: Conventions = Conventions {
+        friction_limit: FrictionLimit::TotalPlusPullOff,
+        dashpot_in_tension: true,
+        tangential_in_tension: true,
+        jkr_break: JkrBreak::CriticalOverlap,
+        viscous_in_overlap: true,
+        contact_force_radius: ContactForceRadius::Capillary,
+        bridge_force: BridgeForce::Rabinovich,
+        bridge_rupture: BridgeRupture::Willett,
+    };
+}
+
+impl Default for Conventions {
+    fn default() -> Self {
+        Conventions::THESIS
+    }
+}
+
+impl LawKind {
+    /// The conventions this preset starts from: the thesis's, except where the preset's name
+    /// says otherwise (`dry_jkr_net_limit`: net-force limits; `wet_hertz_exact_bridge`: exact
+    /// force and rupture).
+    pub fn preset_conventions(self) -> Conventions {
+        match self {
+            LawKind::DryJkrNetLimit => Conventions {
+                friction_limit: FrictionLimit::Net,
+                ..Conventions::THESIS
+            },
+            LawKind::WetHertzExactBridge => Conventions {
+                bridge_force: BridgeForce::Exact,
+                bridge_rupture: BridgeRupture::Exact,
+                ..Conventions::THESIS
+            },
+            _ => Conventions::THESIS,
+        }
+    }
+}
