@@ -5,6 +5,7 @@ pub mod dt_study;
 pub mod form;
 pub mod impact;
 pub mod reproduce;
+pub mod scene;
 pub mod sweep;
 pub mod verify;
 pub mod wet;
@@ -47,6 +48,8 @@ pub enum Command {
     Reproduce(reproduce::Args),
     /// Writes the benchmark scene for another DEM code (LIGGGHTS data file + input script).
     Export(export::Args),
+    /// Scene files: the thesis's (`scene thesis`), the field reference, a file checked.
+    Scene(scene::Args),
 }
 
 /// Runs the parsed command; errors are printed by `main`.
@@ -63,5 +66,6 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         Command::Wet(args) => wet::run(args),
         Command::Impact(args) => impact::run(args),
         Command::Export(args) => export::run(args),
+        Command::Scene(args) => scene::run(args),
     }
 }

@@ -1,0 +1,54 @@
+//! `capdem scene thesis|reference|check`: the thesis's scene file, the field reference, and a
+//! scene checked and written out resolved.
+
+use crate::io::atomic::write_atomic;
+use crate::scene::{Scene, reference};
+use clap::{Args as ClapArgs, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, ClapArgs)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Writes the thesis's scene, every field with its unit, meaning and source.
+    Thesis {
+        /// Scene file to write (stdout if absent).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Writes the reference of every scene field (Markdown; docs/scene_reference.md).
+    Reference {
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Checks a scene file and prints it with every value resolved, and its digest.
+    Check { scene: PathBuf },
+}
+
+fn emit(text: &str, output: Option<PathBuf>) -> Result<(), Box<dyn std::error::Error>> {
+    match output {
+        Some(path) => write_atomic(&path, text.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()).into()),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+    match args.command {
+        Command::Thesis { output } => emit(&reference::annotated(&Scene::thesis()), output),
+        Command::Reference { output } => emit(&reference::markdown(), output),
+        Command::Check { scene } => {
+            let s = crate::scene::read(&scene)?;
+            print!("{}", s.to_toml());
+            eprintln!("{}: valid, digest {}", scene.display(), s.digest());
+            Ok(())
+        }
+    }
+}
