@@ -83,8 +83,7 @@ fn main() {
         s.split(',').map(|t| t.parse().unwrap()).collect()
     });
     let name = args.get(5).map_or("cg_tolerance_study", |s| s.as_str());
-    let agg: capdem::agglomerate::formation::AgglomerateFile =
-        checkpoint::load(Path::new(file)).unwrap();
+    let agg = capdem::agglomerate::formation::AgglomerateFile::load(Path::new(file)).unwrap();
     let reference = run(&agg, v, k, CG_TOLERANCE);
     eprintln!(
         "reference {CG_TOLERANCE:e}: {:.1} s ({:.1} s CPU), {:.1} iterations/solve",

@@ -26,7 +26,7 @@ fn main() {
         args.get(3)
             .map_or("paper/agglomerates/jkr_net_limit", |s| s.as_str()),
     );
-    let dry: AgglomerateFile = checkpoint::load(Path::new(file)).unwrap();
+    let dry = AgglomerateFile::load(Path::new(file)).unwrap();
     dry.check_version().unwrap();
     let laws: Vec<LawKind> = match args.get(4).map(|s| s.as_str()) {
         Some("net") => vec![LawKind::DryJkrNetLimit],

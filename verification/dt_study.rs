@@ -131,7 +131,7 @@ fn wet_agglomerate_is_stable_below_and_unstable_above_the_viscous_bound() {
     use capdem::impact::run::Impact;
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("paper/timestep/agglomerates/wet300.ck");
-    let agg: AgglomerateFile = capdem::io::checkpoint::load(&path).unwrap();
+    let agg = AgglomerateFile::load(&path).unwrap();
     let liquid = agg.materials.liquid;
     let bonds = capdem::impact::pair_bonds_of_state(&agg.state, agg.law);
     assert!(bonds.len() > 100, "{} bonds", bonds.len());

@@ -256,7 +256,7 @@ fn checkpoint_round_trip_and_resume_are_bit_identical() {
     // The agglomerate file too.
     let apath = tmp("agg.ck");
     checkpoint::save(&apath, wet_one()).unwrap();
-    let a: AgglomerateFile = checkpoint::load(&apath).unwrap();
+    let a = AgglomerateFile::load(&apath).unwrap();
     assert_eq!(&a, wet_one());
 }
 
@@ -390,8 +390,8 @@ fn committed_agglomerates_load() {
     );
     assert!(found.len() >= 3, "{found:?}");
     for path in found {
-        let agg: AgglomerateFile =
-            checkpoint::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let agg =
+            AgglomerateFile::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         agg.check_version().unwrap();
         assert!(!agg.state.particles.is_empty(), "{}", path.display());
     }

@@ -30,19 +30,22 @@
 //! incident one. At rest, the velocities are set to zero before the file is written (the
 //! rigid drift of the whole is not damped by anything and would otherwise be kept).
 
-use crate::agglomerate::size_distribution::{SizeDistribution, SplitMix64};
+use crate::agglomerate::size_distribution::SplitMix64;
 use crate::analysis::BondKind;
-use crate::contact::LawKind;
+use crate::contact::{Conventions, LawKind};
 use crate::engine::{ExternalForce, SimConfig, Simulation, SimulationError, SimulationState};
 use crate::error::{InputError, check};
+use crate::io::checkpoint::{self, CheckpointError};
 use crate::material::Materials;
+use crate::scene::Scene;
 use crate::state::{Particles, Vec3};
 use crate::timestep::hertz_contact_time;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Version of [`AgglomerateFile`]'s shape (bumped when it changes).
-pub const AGGLOMERATE_FILE_VERSION: u32 = 1;
+/// Version of [`AgglomerateFile`]'s shape (bumped when it changes). Version 1 files (before
+/// scenes: no conventions, no scene) are still read ([`AgglomerateFile::load`]).
+pub const AGGLOMERATE_FILE_VERSION: u32 = 2;
 
 /// Standard gravity for the formation force (thesis 3.3.3) [m/s²].
 pub const GRAVITY: f64 = 9.81;
@@ -271,11 +274,26 @@ pub const FORMATION_STEPS_PER_CONTACT: f64 = 50.0;
 
 /// 1/50 of the eq-61 Hertz contact time of two smallest particles at 1 m/s [s].
 pub fn formation_time_step(materials: &Materials, r_min: f64) -> f64 {
+    formation_time_step_rule(
+        materials,
+        r_min,
+        FORMATION_STEPS_PER_CONTACT,
+        FORMATION_REFERENCE_SPEED,
+    )
+}
+
+/// 1/`steps_per_contact` of the eq-61 Hertz contact time of two smallest particles at
+/// `reference_speed` [s] (the scene's formation step rule).
+pub fn formation_time_step_rule(
+    materials: &Materials,
+    r_min: f64,
+    steps_per_contact: f64,
+    reference_speed: f64,
+) -> f64 {
     let table = crate::material::PairTable::new(materials);
     let pm = table.particle_particle(0, 0);
     let m = materials.particles[0].density * 4.0 / 3.0 * PI * r_min.powi(3);
-    hertz_contact_time(0.5 * m, pm.e_star, 0.5 * r_min, FORMATION_REFERENCE_SPEED)
-        / FORMATION_STEPS_PER_CONTACT
+    hertz_contact_time(0.5 * m, pm.e_star, 0.5 * r_min, reference_speed) / steps_per_contact
 }
 
 /// A formed (dry or wet) agglomerate at rest: what `capdem form` and `capdem wet` write and
@@ -295,9 +313,83 @@ pub struct AgglomerateFile {
     pub insertion_radius: f64,
     pub stages: Vec<StageReport>,
     pub state: SimulationState,
+    /// Conventions of `law` ([`crate::contact::Conventions`]).
+    pub conventions: Conventions,
+    /// The scene it was made with, as TOML ([`Scene::to_toml`]); `capdem wet` and
+    /// `capdem impact` use it unless given another.
+    pub scene: String,
+}
+
+/// [`AgglomerateFile`] as version 1 wrote it (no conventions, no scene).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct AgglomerateFileV1 {
+    version: u32,
+    kind: BondKind,
+    law: LawKind,
+    materials: Materials,
+    liquid_content: f64,
+    formation: FormationSettings,
+    time_step: f64,
+    insertion_radius: f64,
+    stages: Vec<StageReport>,
+    state: SimulationState,
+}
+
+#[derive(Deserialize)]
+struct Head {
+    version: u32,
 }
 
 impl AgglomerateFile {
+    /// Reads an agglomerate file of this or an earlier version (a version-1 file gets its
+    /// law's preset conventions and a scene holding its materials and formation settings: what
+    /// it was made with).
+    pub fn load(path: &std::path::Path) -> Result<Self, CheckpointError> {
+        let head: Head = checkpoint::load(path)?;
+        match head.version {
+            1 => {
+                let v1: AgglomerateFileV1 = checkpoint::load(path)?;
+                let mut scene = Scene::with_materials(&v1.materials);
+                scene.set_formation(&v1.formation);
+                match v1.kind {
+                    BondKind::Dry => scene.laws.dry = v1.law,
+                    BondKind::Wet => {
+                        scene.laws.wet = v1.law;
+                        scene.wetting.liquid_content = Some(v1.liquid_content);
+                    }
+                }
+                Ok(AgglomerateFile {
+                    version: AGGLOMERATE_FILE_VERSION,
+                    kind: v1.kind,
+                    law: v1.law,
+                    materials: v1.materials,
+                    liquid_content: v1.liquid_content,
+                    formation: v1.formation,
+                    time_step: v1.time_step,
+                    insertion_radius: v1.insertion_radius,
+                    stages: v1.stages,
+                    state: v1.state,
+                    conventions: v1.law.preset_conventions(),
+                    scene: scene.to_toml(),
+                })
+            }
+            AGGLOMERATE_FILE_VERSION => checkpoint::load(path),
+            found => Err(CheckpointError::Decode {
+                path: path.into(),
+                message: format!(
+                    "agglomerate file version {found}; this capdem reads versions 1 to \
+                     {AGGLOMERATE_FILE_VERSION} (an impact checkpoint is read by \
+                     `capdem impact --resume`)"
+                ),
+            }),
+        }
+    }
+
+    /// The scene it was made with.
+    pub fn scene(&self) -> Result<Scene, crate::scene::SceneError> {
+        Scene::parse(&self.scene)
+    }
+
     /// Checks the version after a load.
     pub fn check_version(&self) -> Result<(), InputError> {
         if self.version != AGGLOMERATE_FILE_VERSION {
@@ -391,19 +483,23 @@ pub fn insert_in_sphere(
     Ok(centres)
 }
 
-/// The class index of each radius of [`SizeDistribution::sample_radii`] (ordered by class).
-fn class_of_each(dist: &SizeDistribution, n: usize) -> Vec<usize> {
-    dist.particle_counts(n)
-        .into_iter()
-        .enumerate()
-        .flat_map(|(c, k)| std::iter::repeat_n(c, k))
-        .collect()
-}
-
-/// The particles inserted at rest, and the insertion sphere radius [m].
+/// The particles inserted at rest, and the insertion sphere radius [m] (Table 3:3 radii).
 pub fn initial_particles(
     settings: &FormationSettings,
     materials: &Materials,
+) -> Result<(Particles, f64, Vec<usize>), InputError> {
+    let mut scene = Scene::thesis();
+    scene.set_formation(settings);
+    let (radii, class) = scene.radii()?;
+    initial_particles_of(settings, materials, radii, class)
+}
+
+/// [`initial_particles`] with the scene's radii and the class of each.
+pub fn initial_particles_of(
+    settings: &FormationSettings,
+    materials: &Materials,
+    radii: Vec<f64>,
+    class: Vec<usize>,
 ) -> Result<(Particles, f64, Vec<usize>), InputError> {
     check("particles", settings.particles as f64, "[2, 1e6]", |n| {
         (2.0..=1e6).contains(&n)
@@ -414,8 +510,6 @@ pub fn initial_particles(
         "(0, 0.35]",
         |x| x > 0.0 && x <= 0.35,
     )?;
-    let dist = SizeDistribution::thesis_table_3_3();
-    let radii = dist.sample_radii(settings.particles, settings.seed);
     let solid: f64 = radii.iter().map(|r| 4.0 / 3.0 * PI * r.powi(3)).sum();
     let container = (3.0 * solid / (4.0 * PI * settings.insertion_packing)).cbrt();
     let centres = insert_in_sphere(&radii, container, settings.seed, 1_000_000)?;
@@ -424,7 +518,7 @@ pub fn initial_particles(
     for (x, r) in centres.iter().zip(&radii) {
         p.push(*x, *r, density, 0);
     }
-    Ok((p, container, class_of_each(&dist, settings.particles)))
+    Ok((p, container, class))
 }
 
 /// Force toward the centre on each particle: `factor` × g × the mean mass of its class [N].
@@ -441,11 +535,25 @@ pub fn centripetal_magnitudes(p: &Particles, class: &[usize], factor: f64) -> Ve
         .collect()
 }
 
-/// Forms a dry agglomerate (module doc). `progress` gets (stage name, stage time, max speed).
+/// Forms a dry agglomerate of the thesis's scene with `settings` (module doc). `progress`
+/// gets (stage name, stage time, max speed).
 pub fn form(
     settings: &FormationSettings,
+    progress: impl FnMut(&str, f64, f64),
+) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+    let mut scene = Scene::thesis();
+    scene.set_formation(settings);
+    form_scene(&scene, progress)
+}
+
+/// Forms the dry agglomerate of `scene`: its materials, size distribution, formation
+/// settings, formation and dry laws with their conventions.
+pub fn form_scene(
+    scene: &Scene,
     mut progress: impl FnMut(&str, f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+    scene.validate()?;
+    let settings = &scene.formation_settings()?;
     check("force_factor", settings.force_factor, "(0, inf)", |x| {
         x > 0.0
     })?;
@@ -455,8 +563,9 @@ pub fn form(
         "(0, inf) s",
         |x| x > 0.0,
     )?;
-    let materials = Materials::table_3_1();
-    let (particles, container, class) = initial_particles(settings, &materials)?;
+    let materials = scene.materials();
+    let (radii, class) = scene.radii()?;
+    let (particles, container, class) = initial_particles_of(settings, &materials, radii, class)?;
     let r_min = particles
         .radius
         .iter()
@@ -464,9 +573,15 @@ pub fn form(
         .fold(f64::INFINITY, f64::min);
     let dt = match settings.time_step {
         Some(dt) => check("time_step", dt, "(0, inf) s", |x| x > 0.0)?,
-        None => formation_time_step(&materials, r_min),
+        None => formation_time_step_rule(
+            &materials,
+            r_min,
+            scene.formation.steps_per_contact,
+            scene.formation.reference_speed,
+        ),
     };
-    let mut config = SimConfig::new(LawKind::DryJkrFormation, dt);
+    let mut config = SimConfig::new(scene.laws.formation, dt);
+    config.conventions = scene.conventions_for(scene.laws.formation);
     config.materials = materials.clone();
     let mut sim = Simulation::new(config, particles)?;
     let magnitude = centripetal_magnitudes(&sim.particles, &class, settings.force_factor);
@@ -489,9 +604,10 @@ pub fn form(
             watched,
             |t, v| progress(name, t, v),
         )?;
-        if report.peak_speed > FORMATION_REFERENCE_SPEED {
+        let reference = scene.formation.reference_speed;
+        if report.peak_speed > reference {
             return Err(format!(
-                "formation stage {name}: peak speed {:e} m/s exceeds the {FORMATION_REFERENCE_SPEED} m/s \
+                "formation stage {name}: peak speed {:e} m/s exceeds the {reference} m/s \
                  the time step was chosen for; pass a smaller --time-step",
                 report.peak_speed
             )
@@ -505,7 +621,7 @@ pub fn form(
     Ok(AgglomerateFile {
         version: AGGLOMERATE_FILE_VERSION,
         kind: BondKind::Dry,
-        law: LawKind::DryJkr,
+        law: scene.laws.dry,
         materials,
         liquid_content: 0.0,
         formation: *settings,
@@ -513,6 +629,8 @@ pub fn form(
         insertion_radius: container,
         stages,
         state: sim.state(),
+        conventions: scene.conventions_for(scene.laws.dry),
+        scene: scene.to_toml(),
     })
 }
 

@@ -17,9 +17,9 @@
 
 use crate::agglomerate::formation::{AgglomerateFile, RestCriterion, StageReport, run_to_rest};
 use crate::analysis::BondKind;
-use crate::contact::LawKind;
 use crate::engine::{SimConfig, Simulation, ViscousIntegration};
 use crate::error::{InputError, check};
+use crate::scene::Scene;
 use crate::state::Vec3;
 
 /// Fraction of the engine's stable-step estimate used for wet runs.
@@ -53,14 +53,35 @@ impl WetSettings {
     }
 }
 
-/// A wet simulation set up from a dry agglomerate at rest (no stepping yet).
-pub fn wet_simulation(
-    dry: &AgglomerateFile,
-    liquid_content: f64,
-    time_step: Option<f64>,
-    viscosity: Option<f64>,
-    integration: ViscousIntegration,
-) -> Result<Simulation, InputError> {
+impl WetSettings {
+    /// Puts these settings into `scene` (`[wetting]`, and the viscosity into `[liquid]`).
+    pub fn apply_to(&self, scene: &mut Scene) {
+        let w = &mut scene.wetting;
+        w.liquid_content = Some(self.liquid_content);
+        w.time_step = self.time_step;
+        w.max_time = self.max_time;
+        w.viscous_integration = self.viscous_integration;
+        w.rest = crate::scene::RestSpec {
+            max_speed: self.rest.max_speed,
+            window: self.rest.window,
+            check_every: self.rest.check_every,
+        };
+        if let Some(mu) = self.viscosity {
+            scene.liquid.viscosity = Some(mu);
+        }
+    }
+}
+
+/// A wet simulation of `dry`'s geometry with `scene`'s materials, wet law, conventions and
+/// `[wetting]` settings (no stepping yet).
+pub fn wet_simulation_of(dry: &AgglomerateFile, scene: &Scene) -> Result<Simulation, InputError> {
+    let w = &scene.wetting;
+    let liquid_content = w.liquid_content.ok_or_else(|| InputError::Malformed {
+        field: "--liquid-content".into(),
+        message: "missing; give the liquid volume per particle volume, (0, 0.1], \
+                  or wetting.liquid_content in the scene"
+            .into(),
+    })?;
     check("--liquid-content", liquid_content, "(0, 0.1]", |x| {
         x > 0.0 && x <= 0.1
     })?;
@@ -76,41 +97,54 @@ pub fn wet_simulation(
         particles.angular_velocity[i] = Vec3::zeros();
         particles.liquid[i] = 0.0;
     }
-    let mut config = SimConfig::new(LawKind::WetHertzBridge, dry.time_step);
-    config.materials = dry.materials.clone();
-    if let Some(mu) = viscosity {
-        config.materials.liquid.viscosity =
-            check("--viscosity", mu, "[0, inf) Pa s", |v| v >= 0.0)?;
-    }
+    let law = scene.laws.wet;
+    let mut config = SimConfig::new(law, dry.time_step);
+    config.conventions = scene.conventions_for(law);
+    config.materials = scene.materials();
+    check(
+        "--viscosity",
+        config.materials.liquid.viscosity,
+        "[0, inf) Pa s",
+        |v| v >= 0.0,
+    )?;
     let mut sim = Simulation::new(config, particles)?;
     sim.set_liquid_content(liquid_content)?;
-    sim.set_viscous_integration(integration);
-    let dt = match time_step {
+    sim.set_viscous_integration(w.viscous_integration);
+    let dt = match w.time_step {
         Some(dt) => check("--time-step", dt, "(0, inf) s", |x| x > 0.0)?,
-        None => WET_STEP_FRACTION * sim.stable_time_step_estimate(),
+        None => w.step_fraction * sim.stable_time_step_estimate(),
     };
     sim.set_time_step(dt)?;
     Ok(sim)
 }
 
-/// Wets `dry` and runs it to rest. `progress` gets (stage time, max speed).
+/// Wets `dry` with its own scene and `settings` in its place, and runs it to rest.
+/// `progress` gets (stage time, max speed).
 pub fn wet(
     dry: &AgglomerateFile,
     settings: &WetSettings,
     progress: impl FnMut(f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
-    let mut sim = wet_simulation(
-        dry,
-        settings.liquid_content,
-        settings.time_step,
-        settings.viscosity,
-        settings.viscous_integration,
-    )?;
+    let mut scene = dry.scene()?;
+    settings.apply_to(&mut scene);
+    wet_scene(dry, &scene, progress)
+}
+
+/// Wets `dry`'s geometry as `scene` says (materials, wet law and conventions, `[wetting]`) and
+/// runs it to rest. The wet file carries `scene`.
+pub fn wet_scene(
+    dry: &AgglomerateFile,
+    scene: &Scene,
+    progress: impl FnMut(f64, f64),
+) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+    scene.validate()?;
+    let mut sim = wet_simulation_of(dry, scene)?;
+    let w = &scene.wetting;
     let report: StageReport = run_to_rest(
         &mut sim,
         "wetting",
-        settings.rest,
-        settings.max_time,
+        w.rest.criterion("wetting.rest")?,
+        w.max_time,
         crate::agglomerate::formation::Watched::Bonded,
         progress,
     )?;
@@ -120,13 +154,15 @@ pub fn wet(
     stages.push(report);
     Ok(AgglomerateFile {
         kind: BondKind::Wet,
-        law: LawKind::WetHertzBridge,
-        liquid_content: settings.liquid_content,
+        law: sim.law(),
+        liquid_content: scene.wetting.liquid_content.unwrap_or(0.0),
         time_step: sim.time_step(),
         stages,
         state: sim.state(),
         // The wet scene's materials (a --viscosity override included).
         materials: sim.config().materials.clone(),
+        conventions: sim.config().conventions,
+        scene: scene.to_toml(),
         ..dry.clone()
     })
 }

@@ -4,6 +4,7 @@
 //! needs nothing from the engine. All particles share one material (as in the thesis).
 
 use crate::error::{InputError, check};
+use crate::material::{Materials, PairTable};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -69,46 +70,35 @@ pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
     1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
 }
 
-/// Table 3:1 values used by both models.
-mod table_3_1 {
-    pub const YOUNGS_MODULUS: f64 = 0.3e9;
-    pub const POISSON: f64 = 0.3;
-    pub const W_PARTICLE: f64 = 0.09995;
-    pub const W_WALL: f64 = 0.0803;
-    pub const SURFACE_TENSION: f64 = 0.073;
-    pub const CONTACT_ANGLE_DEG: f64 = 5.0;
-}
-
 impl BondModel {
+    /// The bond model of a `kind` agglomerate of `materials` (its first particle material):
+    /// E* of eq 10, W_pp and W_pw of eq 58, the effective contact angles (θ_i + θ_j)/2, γ.
+    pub fn from_materials(kind: BondKind, materials: &Materials) -> Self {
+        let table = PairTable::new(materials);
+        let (pp, pw) = (table.particle_particle(0, 0), table.particle_wall(0));
+        match kind {
+            BondKind::Dry => BondModel::Dry {
+                interface_energy_pp: pp.surface_energy,
+                interface_energy_pw: pw.surface_energy,
+                effective_modulus_pp: pp.e_star,
+            },
+            BondKind::Wet => BondModel::Wet {
+                surface_tension: materials.liquid.surface_tension,
+                contact_angle_pp: pp.contact_angle,
+                contact_angle_pw: pw.contact_angle,
+                effective_modulus_pp: pp.e_star,
+            },
+        }
+    }
+
     /// The thesis's dry agglomerate (Table 3:1; W_pw by eq 58).
     pub fn thesis_dry() -> Self {
-        use table_3_1::*;
-        BondModel::Dry {
-            interface_energy_pp: W_PARTICLE,
-            interface_energy_pw: (W_PARTICLE * W_WALL).sqrt(),
-            effective_modulus_pp: effective_modulus(
-                YOUNGS_MODULUS,
-                POISSON,
-                YOUNGS_MODULUS,
-                POISSON,
-            ),
-        }
+        Self::from_materials(BondKind::Dry, &Materials::table_3_1())
     }
 
     /// The thesis's wet agglomerates (Table 3:1: γ = 0.073 N/m, θ = 5° on particle and wall).
     pub fn thesis_wet() -> Self {
-        use table_3_1::*;
-        BondModel::Wet {
-            surface_tension: SURFACE_TENSION,
-            contact_angle_pp: CONTACT_ANGLE_DEG.to_radians(),
-            contact_angle_pw: CONTACT_ANGLE_DEG.to_radians(),
-            effective_modulus_pp: effective_modulus(
-                YOUNGS_MODULUS,
-                POISSON,
-                YOUNGS_MODULUS,
-                POISSON,
-            ),
-        }
+        Self::from_materials(BondKind::Wet, &Materials::table_3_1())
     }
 
     /// The thesis model of that kind.
@@ -265,6 +255,57 @@ mod tests {
         // Round trip through eq 4: agreement to f64 rounding of a few operations.
         let back = 4.0 / 3.0 * e * (r * d).sqrt() * d;
         assert!((back - f).abs() < 1e-12 * f);
+    }
+
+    /// The thesis model is Table 3:1 by hand: W_pp, W_pw = √(W_p W_w) (eq 58), E* of two
+    /// equal solids E/(2(1 − ν²)) (eq 10), θ = 5° on both.
+    #[test]
+    fn thesis_models_are_table_3_1() {
+        let BondModel::Dry {
+            interface_energy_pp,
+            interface_energy_pw,
+            effective_modulus_pp,
+        } = BondModel::thesis_dry()
+        else {
+            panic!("dry")
+        };
+        assert_eq!(interface_energy_pp, 0.09995);
+        assert!((interface_energy_pw / (0.09995f64 * 0.0803).sqrt() - 1.0).abs() < 1e-15);
+        assert!((effective_modulus_pp / (0.3e9 / (2.0 * 0.91)) - 1.0).abs() < 1e-15);
+        let BondModel::Wet {
+            surface_tension,
+            contact_angle_pp,
+            contact_angle_pw,
+            ..
+        } = BondModel::thesis_wet()
+        else {
+            panic!("wet")
+        };
+        assert_eq!(surface_tension, 0.073);
+        assert!((contact_angle_pp - 5f64.to_radians()).abs() < 1e-15);
+        assert!((contact_angle_pw - 5f64.to_radians()).abs() < 1e-15);
+    }
+
+    /// The bond energies follow the materials: eq 68 scales as W^{5/3} (a0² W with
+    /// a0 ∝ W^{1/3}), eq 69 as γ.
+    #[test]
+    fn bond_energies_follow_the_materials() {
+        let mut m = Materials::table_3_1();
+        let (r1, r2) = (15e-6, 20e-6);
+        let dry = BondModel::from_materials(BondKind::Dry, &m).bond_energy(r1, r2);
+        let wet = BondModel::from_materials(BondKind::Wet, &m).bond_energy(r1, r2);
+        m.particles[0].surface_energy *= 0.5;
+        m.liquid.surface_tension *= 0.5;
+        let dry_half = BondModel::from_materials(BondKind::Dry, &m).bond_energy(r1, r2);
+        let wet_half = BondModel::from_materials(BondKind::Wet, &m).bond_energy(r1, r2);
+        assert!((dry / dry_half / 2f64.powf(5.0 / 3.0) - 1.0).abs() < 1e-12);
+        // Eq 69's δ_eq is the Hertz overlap under the capillary force, itself ∝ γ:
+        // E_bond ∝ γ · γ^{2/3}.
+        assert!(
+            (wet / wet_half / 2f64.powf(5.0 / 3.0) - 1.0).abs() < 1e-12,
+            "{}",
+            wet / wet_half
+        );
     }
 
     #[test]

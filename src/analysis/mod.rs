@@ -71,10 +71,15 @@ pub struct AnalysisSettings {
 impl AnalysisSettings {
     /// Thesis settings (ε = 70 µm, minPts = 3, Table 3:1 materials) for a dry or wet agglomerate.
     pub fn thesis(kind: BondKind) -> Self {
+        Self::for_materials(kind, &crate::material::Materials::table_3_1())
+    }
+
+    /// Thesis DBSCAN settings with the bond laws of `materials` ([`BondModel::from_materials`]).
+    pub fn for_materials(kind: BondKind, materials: &crate::material::Materials) -> Self {
         AnalysisSettings {
             neighbour_radius: THESIS_NEIGHBOUR_RADIUS,
             min_points: THESIS_MIN_POINTS,
-            model: BondModel::thesis(kind),
+            model: BondModel::from_materials(kind, materials),
         }
     }
 

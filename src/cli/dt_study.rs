@@ -6,7 +6,6 @@ use crate::dt_study::agglomerate::{LadderSettings, study_agglomerate};
 use crate::dt_study::two_body::{self, Model};
 use crate::dt_study::{agglomerate_report, report};
 use crate::io::atomic::write_atomic;
-use crate::io::checkpoint;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -109,7 +108,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             // The two ladders run on two threads (the build machine has two cores); each run's
             // wall time is its own.
             let study = |path: &PathBuf| -> Result<_, String> {
-                let agg: AgglomerateFile = checkpoint::load(path).map_err(|e| e.to_string())?;
+                let agg = AgglomerateFile::load(path).map_err(|e| e.to_string())?;
                 agg.check_version().map_err(|e| e.to_string())?;
                 let label = if agg.liquid_content > 0.0 {
                     format!("wet α_s = {} %", agg.liquid_content * 100.0)

@@ -17,6 +17,9 @@ pub enum Target {
 #[derive(Debug, clap::Args)]
 pub struct Args {
     pub target: Target,
+    /// Scene file whose materials the exported scene uses (default Table 3:1).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
     /// Number of particles of the lattice cluster.
     #[arg(long, default_value_t = 4000)]
     pub particles: usize,
@@ -44,7 +47,10 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     check("dt", args.dt, "(0, inf) s", |v| v > 0.0)?;
     let mut p = LatticeCluster::new(args.particles).build();
     onto_wall(&mut p, 0.0, args.speed);
-    let materials = Materials::table_3_1();
+    let materials = match &args.scene {
+        Some(path) => crate::scene::read(path)?.materials(),
+        None => Materials::table_3_1(),
+    };
     let scene = LiggghtsScene {
         particles: &p,
         materials: &materials,

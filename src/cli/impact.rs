@@ -7,10 +7,13 @@
 
 use crate::agglomerate::formation::AgglomerateFile;
 use crate::engine::ViscousIntegration;
-use crate::impact::run::{Impact, ImpactCheckpoint, SERIES_FILE, checkpoint_path};
+use crate::impact::run::{
+    Impact, ImpactCheckpoint, Provenance, SERIES_FILE, checkpoint_path, file_digest, write_scene,
+};
 use crate::impact::stopping::Verdict;
 use crate::io::atomic::write_atomic;
 use crate::io::checkpoint;
+use crate::scene::Scene;
 use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -19,7 +22,12 @@ use std::path::PathBuf;
 pub struct Args {
     /// Agglomerate file from `capdem form` or `capdem wet` (ignored with --resume).
     pub agglomerate: Option<PathBuf>,
-    /// Impact speed [m/s].
+    /// Scene file whose materials, laws, conventions, step and stopping rules and output
+    /// cadence strike the agglomerate's geometry (default: the scene the agglomerate was made
+    /// with). The flags below override it; the resolved scene is written to DIR/scene.toml.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Impact speed [m/s] (or impact.velocity in the scene).
     #[arg(long, allow_hyphen_values = true)]
     pub velocity: Option<f64>,
     /// Output directory.
@@ -33,32 +41,74 @@ pub struct Args {
     /// Time integration of the viscous lubrication damping (wet): explicit,
     /// exponential_per_contact, implicit_global (sparse Cholesky) or
     /// implicit_global_iterative (conjugate gradients). The implicit ones lift the viscous
-    /// limit on the default time step.
-    #[arg(long, default_value = "explicit", value_parser = parse_integration)]
-    pub viscous_integration: ViscousIntegration,
+    /// limit on the default time step. Default: the scene's (explicit).
+    #[arg(long, value_parser = parse_integration)]
+    pub viscous_integration: Option<ViscousIntegration>,
     /// Relative residual of the conjugate gradients of implicit_global_iterative, (0, 1e-2]
-    /// (paper/performance/cg_tolerance_study.md measures the error against it). With
-    /// --resume the checkpoint's tolerance is used.
-    #[arg(long, default_value_t = crate::engine::viscous::CG_TOLERANCE)]
-    pub cg_tolerance: f64,
-    /// Initial gap between wall and agglomerate [m].
-    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
-    pub gap: f64,
+    /// (paper/performance/cg_tolerance_study.md measures the error against it; default the
+    /// scene's, 1e-10). With --resume the checkpoint's tolerance is used.
+    #[arg(long)]
+    pub cg_tolerance: Option<f64>,
+    /// Initial gap between wall and agglomerate [m] (default the scene's, 1 µm).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gap: Option<f64>,
     /// Cap on simulated time [s] (default 12 (gap + R)/V, R the equivalent radius).
     #[arg(long, allow_hyphen_values = true)]
     pub max_time: Option<f64>,
-    /// Samples (every 0.5 µs) between dumps.
-    #[arg(long, default_value_t = 20)]
-    pub dump_every: u64,
-    /// Samples between checkpoints.
-    #[arg(long, default_value_t = 100)]
-    pub checkpoint_every: u64,
+    /// Samples (every 0.5 µs) between dumps (default the scene's, 20).
+    #[arg(long)]
+    pub dump_every: Option<u64>,
+    /// Samples between checkpoints (default the scene's, 100).
+    #[arg(long)]
+    pub checkpoint_every: Option<u64>,
     /// Continue from DIR/checkpoint.ck.
     #[arg(long)]
     pub resume: bool,
     /// Stop after this many samples in total, leaving a checkpoint (for tests and scripts).
     #[arg(long)]
     pub stop_after_samples: Option<u64>,
+}
+
+impl Args {
+    /// Puts the flags given into `scene`, and lists them (they are recorded in summary.json).
+    fn override_scene(&self, scene: &mut Scene) -> Vec<String> {
+        let i = &mut scene.impact;
+        let mut given = Vec::new();
+        let mut note = |flag: &str, value: String| given.push(format!("{flag} {value}"));
+        if let Some(v) = self.velocity {
+            i.velocity = Some(v);
+            note("--velocity", v.to_string());
+        }
+        if let Some(dt) = self.time_step {
+            i.time_step = Some(dt);
+            note("--time-step", dt.to_string());
+        }
+        if let Some(v) = self.viscous_integration {
+            i.viscous_integration = v;
+            note("--viscous-integration", v.name().to_string());
+        }
+        if let Some(t) = self.cg_tolerance {
+            i.cg_tolerance = t;
+            note("--cg-tolerance", t.to_string());
+        }
+        if let Some(g) = self.gap {
+            i.gap = g;
+            note("--gap", g.to_string());
+        }
+        if let Some(t) = self.max_time {
+            i.max_time = Some(t);
+            note("--max-time", t.to_string());
+        }
+        if let Some(k) = self.dump_every {
+            i.dump_every = k;
+            note("--dump-every", k.to_string());
+        }
+        if let Some(k) = self.checkpoint_every {
+            i.checkpoint_every = k;
+            note("--checkpoint-every", k.to_string());
+        }
+        given
+    }
 }
 
 /// clap parser for `--viscous-integration`.
@@ -80,31 +130,23 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     field: "AGGLOMERATE".into(),
                     message: "an agglomerate file is needed (or --resume)".into(),
                 })?;
-        let agg: AgglomerateFile = checkpoint::load(path)?;
+        let agg = AgglomerateFile::load(path)?;
         agg.check_version()?;
-        let velocity = args
-            .velocity
-            .ok_or_else(|| crate::error::InputError::Malformed {
-                field: "--velocity".into(),
-                message: "missing; give the impact speed in m/s, (0, 100)".into(),
-            })?;
-        let mut imp = Impact::with_integration(
-            &agg,
-            velocity,
-            args.time_step,
-            None,
-            args.gap,
-            args.viscous_integration,
-        )?;
-        if let Some(t) = args.max_time {
-            crate::error::check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
-            imp.ck.settings.stopping.max_time = t;
-        }
-        imp.set_cg_tolerance(args.cg_tolerance)?;
-        imp.ck.settings.dump_every = args.dump_every;
-        imp.ck.settings.checkpoint_every = args.checkpoint_every;
+        let mut scene = match &args.scene {
+            Some(file) => crate::scene::read(file)?,
+            None => crate::impact::run::scene_of(&agg)?,
+        };
+        let overrides = args.override_scene(&mut scene);
+        let mut imp = Impact::from_scene(&agg, &scene, None)?;
+        imp.ck.provenance = Provenance {
+            agglomerate: path.display().to_string(),
+            agglomerate_digest: file_digest(path)?,
+            scene_file: args.scene.as_ref().map(|p| p.display().to_string()),
+            overrides,
+        };
         imp
     };
+    write_scene(&args.output, &impact.ck.scene)?;
     let st = *impact.settings();
     eprintln!(
         "impact at {} m/s, dt {:.4e} s, sample every {} steps, stopping {:?}",
@@ -168,7 +210,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     };
     let s = &out.analysis.summary;
-    write_atomic(&args.output.join("summary.json"), s.to_json().as_bytes())?;
+    let summary = impact.summary_json(s)?;
+    write_atomic(&args.output.join("summary.json"), summary.as_bytes())?;
     let title = format!(
         "{} agglomerate at {} m/s, t = {:.1} µs: {} fragmented, {} fragments",
         s.model,

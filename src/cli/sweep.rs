@@ -54,6 +54,11 @@ pub enum Action {
         /// (default 1e-10; see `capdem impact --help`).
         #[arg(long)]
         cg_tolerance: Option<f64>,
+        /// Scene file of every run (materials, laws, conventions, rules); the plan's particle
+        /// count, seeds, liquid contents and velocities take the place of the scene's. Written
+        /// to DIR/scene.toml, and into each case folder resolved.
+        #[arg(long)]
+        scene: Option<PathBuf>,
     },
     /// Runs the undone cases of one shard (K/N, 1-based; default all of them).
     Run {
@@ -104,6 +109,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             velocities,
             viscous_integration,
             cg_tolerance,
+            scene,
         } => {
             let mut plan = preset_plan(preset);
             let overridden = particles.is_some()
@@ -147,6 +153,12 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             plan.cg_tolerance = cg_tolerance
                 .map(|t| crate::engine::viscous::check_cg_tolerance("--cg-tolerance", t))
                 .transpose()?;
+            if let Some(path) = &scene {
+                let scene = crate::scene::read(path)?;
+                plan.scene = Some(scene.to_toml());
+                std::fs::create_dir_all(&output)?;
+                crate::impact::run::write_scene(&output, &scene.to_toml())?;
+            }
             plan.save(&output)?;
             println!(
                 "{} runs planned in {}",

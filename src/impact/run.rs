@@ -26,6 +26,7 @@ use crate::io::checkpoint;
 use crate::io::dump::{DumpMeta, DumpView, write_dump};
 use crate::io::vtk::write_vtk;
 use crate::material::PairTable;
+use crate::scene::Scene;
 use crate::state::{Particles, Vec3};
 use crate::timestep::hertz_contact_time;
 use serde::{Deserialize, Serialize};
@@ -35,7 +36,7 @@ use std::path::{Path, PathBuf};
 /// Version of [`ImpactCheckpoint`]'s shape. Numbered from 1001, apart from the agglomerate
 /// file's versions ([`crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION`]), so a reader
 /// tells the two apart by the first field ([`saved_kind`]).
-pub const IMPACT_CHECKPOINT_VERSION: u32 = 1003;
+pub const IMPACT_CHECKPOINT_VERSION: u32 = 1004;
 
 /// Steps per Hertz contact time for the dry default step.
 pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
@@ -66,6 +67,22 @@ pub struct ImpactSettings {
 /// at most half the engine's stability estimate (the viscous term 2m*/c, when it is
 /// integrated explicitly; an implicit treatment leaves the Hertz bound).
 pub fn default_time_step(sim: &Simulation, velocity: f64) -> f64 {
+    time_step_rule(
+        sim,
+        velocity,
+        IMPACT_STEPS_PER_CONTACT,
+        crate::agglomerate::wet::WET_STEP_FRACTION,
+    )
+}
+
+/// The scene's impact step rule: [`default_time_step`] with `steps_per_contact` in place of
+/// 50 and `wet_step_fraction` of the stability estimate in place of one half.
+pub fn time_step_rule(
+    sim: &Simulation,
+    velocity: f64,
+    steps_per_contact: f64,
+    wet_step_fraction: f64,
+) -> f64 {
     let p = &sim.particles;
     let m = &sim.config().materials;
     let table = PairTable::new(m);
@@ -79,9 +96,9 @@ pub fn default_time_step(sim: &Simulation, velocity: f64) -> f64 {
         0.5 * r,
         2.0 * v,
     );
-    let dry = wall.min(pair) / IMPACT_STEPS_PER_CONTACT;
+    let dry = wall.min(pair) / steps_per_contact;
     if sim.law().wet() {
-        dry.min(crate::agglomerate::wet::WET_STEP_FRACTION * sim.stable_time_step_estimate())
+        dry.min(wet_step_fraction * sim.stable_time_step_estimate())
     } else {
         dry
     }
@@ -122,6 +139,44 @@ pub struct ImpactCheckpoint {
     /// Samples taken so far.
     pub sample_count: u64,
     pub liquid_content: f64,
+    /// The resolved scene of the run, as TOML ([`Scene::to_toml`]).
+    pub scene: String,
+    /// Where the run came from (recorded in summary.json).
+    pub provenance: Provenance,
+}
+
+/// What a run was made from, so that it can be rerun from its output folder:
+/// `capdem impact AGGLOMERATE --scene DIR/scene.toml --output NEW` (the flags given are
+/// already in the scene).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// The agglomerate file as given.
+    pub agglomerate: String,
+    /// FNV-1a 64 digest of its bytes, in hex.
+    pub agglomerate_digest: String,
+    /// The scene file given with `--scene` (none: the agglomerate's own scene).
+    pub scene_file: Option<String>,
+    /// The command-line flags that overrode the scene, as given.
+    pub overrides: Vec<String>,
+}
+
+/// FNV-1a 64 digest of a file's bytes, in hex (identifies an input; not a cryptographic hash).
+pub fn file_digest(path: &Path) -> std::io::Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        std::io::Error::new(e.kind(), format!("cannot read {}: {e}", path.display()))
+    })?;
+    Ok(format!("{:016x}", checkpoint::fnv1a(&bytes)))
+}
+
+/// The file name of a run's resolved scene inside its output folder.
+pub const SCENE_FILE: &str = "scene.toml";
+
+/// Writes a run's resolved scene (TOML text from [`Scene::to_toml`]) into `dir`, annotated.
+pub fn write_scene(dir: &Path, scene: &str) -> Result<(), Box<dyn std::error::Error>> {
+    let scene = Scene::parse(scene)?;
+    let path = dir.join(SCENE_FILE);
+    crate::io::atomic::write_atomic(&path, crate::scene::reference::annotated(&scene).as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", path.display()).into())
 }
 
 /// A running impact.
@@ -175,7 +230,7 @@ impl Impact {
     }
 
     /// [`Self::new`] with the viscous damping integrated by `integration`; the default time
-    /// step follows from it.
+    /// step follows from it. The agglomerate's own scene, with these values in its place.
     pub fn with_integration(
         agg: &AgglomerateFile,
         velocity: f64,
@@ -184,14 +239,43 @@ impl Impact {
         gap: f64,
         integration: ViscousIntegration,
     ) -> Result<Self, InputError> {
+        let mut scene = scene_of(agg)?;
+        scene.impact.velocity = Some(velocity);
+        scene.impact.time_step = time_step;
+        scene.impact.gap = gap;
+        scene.impact.viscous_integration = integration;
+        Self::from_scene(agg, &scene, stopping)
+    }
+
+    /// Strikes `agg`'s geometry (positions, radii, bonds) with `scene`'s materials, law (its
+    /// dry or wet one, as `agg` is) and conventions, step rule, stopping rule and output
+    /// cadence. `stopping` replaces the scene's rule.
+    pub fn from_scene(
+        agg: &AgglomerateFile,
+        scene: &Scene,
+        stopping: Option<StoppingRule>,
+    ) -> Result<Self, InputError> {
+        scene.validate()?;
+        let s = &scene.impact;
+        let velocity = s.velocity.ok_or_else(|| InputError::Malformed {
+            field: "--velocity".into(),
+            message: "missing; give the impact speed in m/s, (0, 100), or impact.velocity in \
+                      the scene"
+                .into(),
+        })?;
         check("--velocity", velocity, "(0, 100) m/s", |v| {
             v > 0.0 && v < 100.0
         })?;
-        check("--gap", gap, "(0, 1e-3] m", |g| g > 0.0 && g <= 1e-3)?;
+        let gap = check("--gap", s.gap, "(0, 1e-3] m", |g| g > 0.0 && g <= 1e-3)?;
         let mut particles = agg.state.particles.clone();
         place(&mut particles, gap, velocity);
-        let mut config = SimConfig::new(agg.law, agg.time_step);
-        config.materials = agg.materials.clone();
+        let law = match agg.kind {
+            BondKind::Dry => scene.laws.dry,
+            BondKind::Wet => scene.laws.wet,
+        };
+        let mut config = SimConfig::new(law, agg.time_step);
+        config.conventions = scene.conventions_for(law);
+        config.materials = scene.materials();
         config.wall = Some(Wall::new(Vec3::zeros(), Vec3::z())?);
         // The bonds of the agglomerate at rest carry over: restore its contact history with the
         // new positions (a rigid shift keeps every pair geometry).
@@ -204,31 +288,31 @@ impl Impact {
             external: ExternalForce::None,
         };
         let mut sim = Simulation::restore(config.clone(), state)?;
-        sim.restore_viscous_integration(integration);
+        sim.restore_viscous_integration(s.viscous_integration);
         sim.evaluate_forces(false);
-        let dt = match time_step {
+        let dt = match s.time_step {
             Some(dt) => check("--time-step", dt, "(0, inf) s", |x| x > 0.0)?,
-            None => default_time_step(&sim, velocity),
+            None => time_step_rule(&sim, velocity, s.steps_per_contact, s.wet_step_fraction),
         };
         sim.set_time_step(dt)?;
-        let p = &sim.particles;
-        let radius = crate::agglomerate::characterise::characterise(
-            p,
-            &[],
-            &crate::analysis::BondModel::thesis(agg.kind),
-        )
-        .equivalent_radius_m;
-        let stopping = stopping.unwrap_or_else(|| default_stopping(radius, gap, velocity));
-        let sample_every = ((0.5e-6 / dt).round() as u64).max(1);
+        let analysis = AnalysisSettings::for_materials(agg.kind, &config.materials);
+        let radius =
+            crate::agglomerate::characterise::characterise(&sim.particles, &[], &analysis.model)
+                .equivalent_radius_m;
+        let mut stopping = stopping.unwrap_or_else(|| s.stopping.rule(radius, gap, velocity));
+        if let Some(t) = s.max_time {
+            stopping.max_time = check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
+        }
+        let sample_every = ((s.sample_interval / dt).round() as u64).max(1);
         let settings = ImpactSettings {
             velocity,
             gap,
             time_step: dt,
             sample_every,
-            dump_every: 20,
-            checkpoint_every: 100,
+            dump_every: s.dump_every,
+            checkpoint_every: s.checkpoint_every,
             stopping,
-            viscous_integration: integration,
+            viscous_integration: s.viscous_integration,
             cg_tolerance: sim.cg_tolerance(),
         };
         let (initial_bonds, _) = bonds_and_wall_contacts(&sim);
@@ -245,12 +329,15 @@ impl Impact {
             rows: Vec::new(),
             sample_count: 0,
             liquid_content: agg.liquid_content,
+            scene: scene.to_toml(),
+            provenance: Provenance::default(),
         };
-        Ok(Impact {
-            analysis: AnalysisSettings::thesis(agg.kind),
-            sim,
-            ck,
-        })
+        let mut impact = Impact { analysis, sim, ck };
+        // After the first force evaluation, as `capdem impact --cg-tolerance` always did.
+        if s.cg_tolerance != impact.sim.cg_tolerance() {
+            impact.set_cg_tolerance(s.cg_tolerance)?;
+        }
+        Ok(impact)
     }
 
     /// Continues from a checkpoint.
@@ -268,10 +355,19 @@ impl Impact {
         sim.restore_viscous_integration(ck.settings.viscous_integration);
         sim.set_cg_tolerance(ck.settings.cg_tolerance)?;
         Ok(Impact {
-            analysis: AnalysisSettings::thesis(ck.kind),
+            analysis: AnalysisSettings::for_materials(ck.kind, &ck.config.materials),
             sim,
             ck,
         })
+    }
+
+    /// `summary` as summary.json writes it: the analysis, the digest of the run's scene and
+    /// where the run came from.
+    pub fn summary_json(&self, summary: &crate::analysis::Summary) -> serde_json::Result<String> {
+        let mut v = serde_json::to_value(summary)?;
+        v["scene_digest"] = format!("{:016x}", checkpoint::fnv1a(self.ck.scene.as_bytes())).into();
+        v["provenance"] = serde_json::to_value(&self.ck.provenance)?;
+        serde_json::to_string_pretty(&v)
     }
 
     pub fn settings(&self) -> &ImpactSettings {
@@ -454,10 +550,18 @@ pub fn saved_kind(path: &Path) -> Result<SavedState, Box<dyn std::error::Error>>
     if head.version == IMPACT_CHECKPOINT_VERSION {
         Ok(SavedState::Impact(Box::new(checkpoint::load(path)?)))
     } else {
-        let a: AgglomerateFile = checkpoint::load(path)?;
+        let a = AgglomerateFile::load(path)?;
         a.check_version()?;
         Ok(SavedState::Agglomerate(Box::new(a)))
     }
+}
+
+/// The scene `agg` was made with.
+pub fn scene_of(agg: &AgglomerateFile) -> Result<Scene, InputError> {
+    agg.scene().map_err(|e| InputError::Malformed {
+        field: "agglomerate.scene".into(),
+        message: e.to_string(),
+    })
 }
 
 /// Time-series file name inside the output directory.

@@ -299,7 +299,8 @@ impl Default for RestSpec {
 }
 
 impl RestSpec {
-    fn criterion(&self, prefix: &str) -> Result<RestCriterion, InputError> {
+    /// The criterion, its values checked (`prefix` names the table in errors).
+    pub fn criterion(&self, prefix: &str) -> Result<RestCriterion, InputError> {
         check(
             &format!("{prefix}.max_speed"),
             self.max_speed,
@@ -623,6 +624,40 @@ impl Scene {
             wall: None,
             particles: Vec::new(),
         }
+    }
+
+    /// The thesis's scene with `materials` in place of Table 3:1.
+    pub fn with_materials(materials: &Materials) -> Self {
+        let l = materials.liquid;
+        Scene {
+            particle_materials: materials.particles.iter().map(MaterialSpec::of).collect(),
+            wall_material: MaterialSpec::of(&materials.wall),
+            particle_particle: InteractionSpec::of(&materials.particle_particle),
+            particle_wall: InteractionSpec::of(&materials.particle_wall),
+            liquid: LiquidSpec {
+                surface_tension: Some(l.surface_tension),
+                viscosity: Some(l.viscosity),
+                bridge_share: Some(l.bridge_share),
+                min_separation_ratio: Some(l.min_separation_ratio),
+            },
+            ..Scene::thesis()
+        }
+    }
+
+    /// Puts `settings` into `[formation]` (the step rule's keys are kept).
+    pub fn set_formation(&mut self, settings: &FormationSettings) {
+        let f = &mut self.formation;
+        f.particles = settings.particles;
+        f.seed = settings.seed;
+        f.insertion_packing = settings.insertion_packing;
+        f.force_factor = settings.force_factor;
+        f.time_step = settings.time_step;
+        f.max_stage_time = settings.max_stage_time;
+        f.rest = RestSpec {
+            max_speed: settings.rest.max_speed,
+            window: settings.rest.window,
+            check_every: settings.rest.check_every,
+        };
     }
 
     /// Parses a scene; nothing is checked beyond TOML and the field types.
@@ -1212,14 +1247,19 @@ mod tests {
     /// distribution itself (formation's bits depend on it).
     #[test]
     fn thesis_radii_are_the_size_distribution_draws() {
-        let mut s = Scene::thesis();
-        s.formation.particles = 500;
-        s.formation.seed = 7;
-        let (radii, class) = s.radii().unwrap();
-        let expected = SizeDistribution::thesis_table_3_3().sample_radii(500, 7);
-        assert_eq!(radii, expected);
-        assert_eq!(class.len(), 500);
-        assert!(class.windows(2).all(|w| w[0] <= w[1]));
+        for (n, seed) in [(300, 1), (500, 7), (1000, 2), (4000, 1), (4000, 3)] {
+            let mut s = Scene::thesis();
+            s.formation.particles = n;
+            s.formation.seed = seed;
+            let (radii, class) = s.radii().unwrap();
+            let dist = SizeDistribution::thesis_table_3_3();
+            assert_eq!(radii, dist.sample_radii(n, seed), "{n} {seed}");
+            let counts = dist.particle_counts(n);
+            for (k, &c) in counts.iter().enumerate() {
+                assert_eq!(class.iter().filter(|&&x| x == k).count(), c);
+            }
+            assert!(class.windows(2).all(|w| w[0] <= w[1]));
+        }
     }
 
     #[test]

@@ -45,6 +45,11 @@ pub struct SweepPlan {
     /// field existed: [`crate::engine::viscous::CG_TOLERANCE`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cg_tolerance: Option<f64>,
+    /// The scene of every run, as TOML (`sweep plan --scene`; `None`, and plans written before
+    /// this field existed: the thesis's). The plan's particle count, seeds, liquid contents
+    /// and velocities take the place of the scene's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<String>,
     pub cases: Vec<SweepCase>,
 }
 
@@ -101,6 +106,7 @@ impl SweepPlan {
             }
         }
         SweepPlan {
+            scene: None,
             particles,
             viscous_integration: Default::default(),
             cg_tolerance: None,

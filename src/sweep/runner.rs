@@ -7,19 +7,24 @@
 //! shards that race to make the same agglomerate write identical files.
 
 use super::{AgglomerateKey, SweepCase, SweepPlan};
-use crate::agglomerate::formation::{AgglomerateFile, FormationSettings, form};
+use crate::agglomerate::formation::{AgglomerateFile, form_scene};
 use crate::agglomerate::wet::{WetSettings, wet};
 use crate::analysis::Summary;
-use crate::impact::run::{Impact, SERIES_FILE};
+use crate::impact::run::{Impact, SERIES_FILE, scene_of, write_scene};
 use crate::io::atomic::write_atomic;
 use crate::io::checkpoint;
+use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 
-/// Gap between the wall and the agglomerate's lowest surface at the start [m] (the
-/// `capdem impact` default).
-pub const IMPACT_GAP: f64 = 1e-6;
-
 type BoxError = Box<dyn std::error::Error>;
+
+/// The plan's scene (the thesis's if it has none).
+pub fn plan_scene(plan: &SweepPlan) -> Result<Scene, BoxError> {
+    Ok(match &plan.scene {
+        Some(text) => Scene::parse(text)?,
+        None => Scene::thesis(),
+    })
+}
 
 fn agglomerate_path(dir: &Path, key: AgglomerateKey) -> PathBuf {
     let name = if key.liquid_content == 0.0 {
@@ -39,7 +44,7 @@ pub fn agglomerate(
 ) -> Result<AgglomerateFile, BoxError> {
     let path = agglomerate_path(dir, key);
     if path.is_file() {
-        let agg: AgglomerateFile = checkpoint::load(&path)?;
+        let agg = AgglomerateFile::load(&path)?;
         agg.check_version()?;
         return Ok(agg);
     }
@@ -47,12 +52,10 @@ pub fn agglomerate(
     let agg = match key.source() {
         None => {
             eprintln!("forming the {key}: {} particles", plan.particles);
-            let settings = FormationSettings {
-                particles: plan.particles,
-                seed: key.seed,
-                ..FormationSettings::default()
-            };
-            form(&settings, |_, _, _| {})?
+            let mut scene = plan_scene(plan)?;
+            scene.formation.particles = plan.particles;
+            scene.formation.seed = key.seed;
+            form_scene(&scene, |_, _, _| {})?
         }
         Some(source) => {
             let dry = agglomerate(dir, plan, source)?;
@@ -78,14 +81,12 @@ pub fn run_case(
     out: &Path,
 ) -> Result<Summary, BoxError> {
     let agg = agglomerate(dir, plan, AgglomerateKey::of(case))?;
-    let mut impact = Impact::with_integration(
-        &agg,
-        case.velocity,
-        None,
-        None,
-        IMPACT_GAP,
-        plan.viscous_integration,
-    )?;
+    // The agglomerate's scene is the plan's (it was made with it).
+    let mut scene = scene_of(&agg)?;
+    scene.impact.velocity = Some(case.velocity);
+    scene.impact.viscous_integration = plan.viscous_integration;
+    let mut impact = Impact::from_scene(&agg, &scene, None)?;
+    write_scene(out, &impact.ck.scene)?;
     if let Some(t) = plan.cg_tolerance {
         impact.set_cg_tolerance(t)?;
     }
