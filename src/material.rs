@@ -68,7 +68,7 @@ impl Material {
             |v| v > 0.0,
         )?;
         check(
-            &format!("{prefix}.surface_energy"),
+            &format!("{prefix}.work_of_adhesion"),
             self.surface_energy,
             "[0, inf) J/m^2",
             |v| v >= 0.0,

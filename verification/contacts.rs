@@ -129,7 +129,7 @@ fn stiff_case_stability_limit() {
 fn bad_input_fixtures() {
     assert_rows("input", "bad-input", 1);
     let row = table().iter().find(|r| r.law == "input").unwrap();
-    assert!(row.expected >= 15.0, "fixtures missing");
+    assert!(row.expected >= 30.0, "fixtures missing");
 }
 
 #[test]

@@ -137,6 +137,7 @@ pub fn wet_scene(
     scene: &Scene,
     progress: impl FnMut(f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+    let scene = &scene.with_geometry_of(&dry.scene()?);
     scene.validate()?;
     let mut sim = wet_simulation_of(dry, scene)?;
     let w = &scene.wetting;

@@ -46,6 +46,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         Command::Reference { output } => emit(&reference::markdown(), output),
         Command::Check { scene } => {
             let s = crate::scene::read(&scene)?;
+            let text = std::fs::read_to_string(&scene)?;
+            Scene::check_text(&text)?;
             print!("{}", s.to_toml());
             eprintln!("{}: valid, digest {}", scene.display(), s.digest());
             Ok(())

@@ -1282,7 +1282,7 @@ fn bad_input(rows: &mut Vec<Row>) {
             .and_then(|l| l.strip_prefix("# error: "))
             .unwrap_or("<missing # error: line>")
             .to_string();
-        let got = match crate::scene::Scene::from_toml(&text).and_then(|s| s.into_simulation()) {
+        let got = match crate::scene::Scene::check_text(&text) {
             Ok(_) => "<accepted>".to_string(),
             Err(e) => e.to_string(),
         };

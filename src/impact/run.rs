@@ -249,12 +249,19 @@ impl Impact {
 
     /// Strikes `agg`'s geometry (positions, radii, bonds) with `scene`'s materials, law (its
     /// dry or wet one, as `agg` is) and conventions, step rule, stopping rule and output
-    /// cadence. `stopping` replaces the scene's rule.
+    /// cadence. `stopping` replaces the scene's rule. The run's scene keeps `agg`'s
+    /// `[size_distribution]`, `[formation]` and `[wetting]` (how it was made).
     pub fn from_scene(
         agg: &AgglomerateFile,
         scene: &Scene,
         stopping: Option<StoppingRule>,
     ) -> Result<Self, InputError> {
+        // How the agglomerate was formed and wetted is its own, whatever strikes it.
+        let made = scene_of(agg)?;
+        let scene = &Scene {
+            wetting: made.wetting,
+            ..scene.with_geometry_of(&made)
+        };
         scene.validate()?;
         let s = &scene.impact;
         let velocity = s.velocity.ok_or_else(|| InputError::Malformed {

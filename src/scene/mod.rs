@@ -660,9 +660,41 @@ impl Scene {
         };
     }
 
+    /// This scene with `geometry`'s `[size_distribution]` and `[formation]`: the scene of a
+    /// stage that takes an agglomerate made with `geometry` (its particles come from there).
+    pub fn with_geometry_of(&self, geometry: &Scene) -> Scene {
+        Scene {
+            size_distribution: geometry.size_distribution.clone(),
+            formation: geometry.formation,
+            ..self.clone()
+        }
+    }
+
     /// Parses a scene; nothing is checked beyond TOML and the field types.
     pub fn from_toml(text: &str) -> Result<Self, SceneError> {
-        toml::from_str(text).map_err(|e| SceneError::Parse(e.to_string().trim_end().to_string()))
+        toml::from_str(text).map_err(|e| {
+            let at = e.span().map(|span| {
+                let before = &text[..span.start.min(text.len())];
+                let line = before.matches('\n').count() + 1;
+                let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+                format!("line {line}, column {column}: ")
+            });
+            SceneError::Parse(format!(
+                "{}{}",
+                at.unwrap_or_default(),
+                e.message().trim_end()
+            ))
+        })
+    }
+
+    /// Parses and checks a scene, and builds its simulation when it has particles: what a
+    /// scene file must pass (the bad-input fixtures are checked with it).
+    pub fn check_text(text: &str) -> Result<(), SceneError> {
+        let scene = Self::parse(text)?;
+        if scene.law.is_some() || !scene.particles.is_empty() {
+            simulation_of(text)?;
+        }
+        Ok(())
     }
 
     /// Parses and checks a scene (the line of a refused value is located in `text`).
@@ -871,8 +903,11 @@ impl Scene {
                 });
             }
         }
-        let mut used = vec![laws.formation, laws.dry, laws.wet];
-        used.extend(self.law);
+        // An explicit-particle scene runs its own law only; a pipeline scene its stages' laws.
+        let used = match self.law {
+            Some(law) if !self.particles.is_empty() => vec![law],
+            _ => vec![laws.formation, laws.dry, laws.wet],
+        };
         let jkr = self.conventions.jkr_keys();
         if let (Some(key), false) = (jkr.first(), used.iter().any(|l| l.adhesive())) {
             return Err(InputError::Malformed {
