@@ -76,21 +76,27 @@ pub enum BridgeRupture {
 /// ([`crate::scene`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Conventions {
-    /// JKR: the normal force behind the sliding and rolling limits.
+    /// JKR: the normal force behind the sliding and rolling limits (eq 11's μF_n and the
+    /// rolling torque's F_n; read by [`crate::contact::Jkr`]).
     pub friction_limit: FrictionLimit,
-    /// JKR: whether the normal dashpot acts in tension (δ < 0, necking).
+    /// JKR: whether the normal dashpot (eqs 6–9) acts in tension (δ < 0, necking); off, the
+    /// force there is the elastic JKR force of eq 13 alone ([`crate::contact::Jkr`]).
     pub dashpot_in_tension: bool,
-    /// JKR: whether the tangential spring and the rolling torque act in tension (δ < 0).
+    /// JKR: whether the tangential spring (eqs 5, 7, 9, 11) and the rolling torque act in
+    /// tension (δ < 0); off, both are zero there ([`crate::contact::Mindlin`],
+    /// [`crate::contact::ConstantTorque`]). Hertz contacts are never in tension.
     pub tangential_in_tension: bool,
-    /// JKR: where an attached contact breaks.
+    /// JKR: where an attached contact breaks; the neighbour range follows it.
     pub jkr_break: JkrBreak,
-    /// Wet: whether the viscous (lubrication) force acts while the solids overlap (at H_min).
+    /// Wet: whether the viscous (lubrication) force of eqs 55/56 acts while the solids
+    /// overlap (at H_min, thesis 3.3.2.2) ([`crate::contact::NaseViscous`]).
     pub viscous_in_overlap: bool,
-    /// Wet: the radius of the in-contact capillary force (eq 60).
+    /// Wet: the radius of the in-contact capillary force of a pair (eq 60; the wall keeps
+    /// eq 59); Rabinovich force only ([`crate::contact::PendularBridge`]).
     pub contact_force_radius: ContactForceRadius,
     /// Wet: the capillary force across a gap.
     pub bridge_force: BridgeForce,
-    /// Wet: the rupture distance.
+    /// Wet: the rupture distance, fixed when the bridge forms; the neighbour range follows it.
     pub bridge_rupture: BridgeRupture,
 }
 

@@ -1,8 +1,11 @@
 //! Pendular liquid bridge at constant volume (thesis 2.2, 3.3.2) and Nase viscous lubrication.
 
-use super::Bridge;
-use super::{BridgeModel, ContactHistory, Kinematics, LiquidAccount, ViscousModel};
+use super::{
+    Bridge, BridgeForce, BridgeModel, BridgeRupture, ContactForceRadius, ContactHistory,
+    Conventions, Kinematics, LiquidAccount, SubModel, ViscousModel,
+};
 use crate::capillary::closed_form as cf;
+use crate::capillary::table::CapillaryTable;
 use crate::material::{Liquid, PairMaterial};
 use crate::state::Vec3;
 use std::f64::consts::PI;
@@ -11,8 +14,27 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoBridge;
 
+impl SubModel for NoBridge {
+    const CONVENTIONS: &'static [&'static str] = &[];
+    fn from_conventions(_c: &Conventions) -> Self {
+        NoBridge
+    }
+}
+
 impl BridgeModel for NoBridge {
     const BEYOND_CONTACT: bool = false;
+    fn range(&self, _volume: f64, _contact_angle: f64, _min_radius: f64) -> f64 {
+        0.0
+    }
+    fn rupture(
+        &self,
+        _r_i: f64,
+        _r_j: Option<f64>,
+        _volume: f64,
+        _contact_angle: f64,
+    ) -> Option<f64> {
+        None
+    }
     fn pending(&self, _gap: f64, _history: &ContactHistory) -> bool {
         false
     }
@@ -46,14 +68,51 @@ pub const EQUAL_RADII_TOLERANCE: f64 = 1e-9;
 ///   a particle with more than six bridges gives 16 % to each of its first six (in the
 ///   engine's fixed (i, j) order), the remaining 4 % to the seventh and nothing to later
 ///   ones. The wall gives nothing. A pair that gives no liquid forms no bridge.
-/// - Force in contact (δ ≥ 0): 2πRγ cos θ (eq 60, R the capillary radius of eq 45), or
-///   4πR_iγ cos θ for the wall (eq 59), attractive.
-/// - Ranged force for 0 < H ≤ S_c: Rabinovich eq 43 (pair, R of eq 45) or eq 33 (wall, R_i).
-/// - Rupture when H > S_c, Willett's distance fixed at formation: eq 53 for equal spheres,
-///   eq 52 with ρ = R_small/R_large for unequal ones, eq 52 with ρ = 0 and R = 2R_i for the
-///   wall. Each body takes back what it gave, so liquid is conserved exactly.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct PendularBridge;
+/// - Rupture when H > S_c, the distance fixed at formation. Each body takes back what it
+///   gave, so liquid is conserved exactly.
+///
+/// Its options (one [`Conventions`] each):
+///
+/// - `bridge_force` ([`BridgeForce`]):
+///   - `Rabinovich`: in contact (δ ≥ 0) 2πRγ cos θ (eq 60, R from `contact_force_radius`), or
+///     4πR_iγ cos θ for the wall (eq 59), attractive; across a gap 0 < H ≤ S_c Rabinovich et
+///     al. 2005, eq 43 (pair, R of eq 45) or eq 33 (wall, R_i);
+///   - `Exact`: the exact Young–Laplace solution, through the shipped table
+///     ([`CapillaryTable::builtin`], interpolated in V*, S/S_c, θ and size ratio; built once
+///     with GSL), in contact too (the exact force at touching, not eq 59/60), so
+///     `contact_force_radius` does not apply; paper/young_laplace/ says how they differ;
+/// - `contact_force_radius` ([`ContactForceRadius`]), R of eq 60 for a pair: eq 45's capillary
+///   radius 2R_iR_j/(R_i + R_j) = 2R*, or R* ("R_eff" as printed); the wall keeps eq 59,
+///   printed with R_i explicitly;
+/// - `bridge_rupture` ([`BridgeRupture`]): Willett et al. 2000, eq 53 for equal spheres,
+///   eq 52 with ρ = R_small/R_large for unequal ones and with ρ = 0 and R = 2R_i for the wall;
+///   Lian et al. 1993, eq 51, S_c = (1 + θ/2)V*^{1/3}R with R of eq 45 (wall: 2R_i); or the
+///   exact fold from the table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PendularBridge {
+    pub contact_force_radius: ContactForceRadius,
+    pub force: BridgeForce,
+    pub rupture: BridgeRupture,
+}
+
+impl Default for PendularBridge {
+    fn default() -> Self {
+        PendularBridge::from_conventions(&Conventions::THESIS)
+    }
+}
+
+impl SubModel for PendularBridge {
+    const CONVENTIONS: &'static [&'static str] =
+        &["contact_force_radius", "bridge_force", "bridge_rupture"];
+
+    fn from_conventions(c: &Conventions) -> Self {
+        PendularBridge {
+            contact_force_radius: c.contact_force_radius,
+            force: c.bridge_force,
+            rupture: c.bridge_rupture,
+        }
+    }
+}
 
 impl PendularBridge {
     /// Capillary radius of eq 45 (wall: 2R_i) [m].
@@ -61,8 +120,13 @@ impl PendularBridge {
         cf::capillary_radius(k.radius_i, k.radius_j)
     }
 
-    /// Willett rupture distance of a bridge of `volume` between these bodies [m].
-    pub fn rupture_distance(r_i: f64, r_j: Option<f64>, volume: f64, contact_angle: f64) -> f64 {
+    /// Willett rupture distance of a bridge of `volume` between these bodies (eqs 52/53) [m].
+    pub fn willett_rupture_distance(
+        r_i: f64,
+        r_j: Option<f64>,
+        volume: f64,
+        contact_angle: f64,
+    ) -> f64 {
         let r = cf::capillary_radius(r_i, r_j);
         match r_j {
             None => cf::willett_rupture_unequal(r, volume, contact_angle, 0.0),
@@ -77,12 +141,48 @@ impl PendularBridge {
         }
     }
 
+    /// This model's rupture distance of a bridge of `volume` between these bodies [m].
+    pub fn rupture_distance(
+        &self,
+        r_i: f64,
+        r_j: Option<f64>,
+        volume: f64,
+        contact_angle: f64,
+    ) -> f64 {
+        match self.rupture {
+            BridgeRupture::Willett => {
+                Self::willett_rupture_distance(r_i, r_j, volume, contact_angle)
+            }
+            BridgeRupture::Lian => {
+                cf::lian_rupture(cf::capillary_radius(r_i, r_j), volume, contact_angle)
+            }
+            BridgeRupture::Exact => {
+                CapillaryTable::builtin().rupture_distance(r_i, r_j, volume, contact_angle)
+            }
+        }
+    }
+
     /// Attractive static force [N] of a bridge of `volume` at `gap` (≤ 0: in contact).
-    pub fn static_force(k: &Kinematics, volume: f64, gap: f64, theta: f64, gamma: f64) -> f64 {
-        if gap <= 0.0 {
-            cf::contact_force(Self::capillary_radius(k), theta, gamma)
-        } else {
-            match k.radius_j {
+    pub fn static_force(
+        &self,
+        k: &Kinematics,
+        volume: f64,
+        gap: f64,
+        theta: f64,
+        gamma: f64,
+    ) -> f64 {
+        match self.force {
+            BridgeForce::Exact => {
+                CapillaryTable::builtin().force(k.radius_i, k.radius_j, volume, gap, theta, gamma)
+            }
+            BridgeForce::Rabinovich if gap <= 0.0 => {
+                let radius = match (self.contact_force_radius, k.radius_j) {
+                    (ContactForceRadius::Reduced, Some(_)) => k.reduced_radius,
+                    _ => Self::capillary_radius(k),
+                };
+                cf::contact_force(radius, theta, gamma)
+            }
+            BridgeForce::Rabinovich => match k.radius_j {
                 Some(_) => cf::rabinovich_sphere_sphere(
                     Self::capillary_radius(k),
                     volume,
@@ -91,7 +191,7 @@ impl PendularBridge {
                     gamma,
                 ),
                 None => cf::rabinovich_sphere_plate(k.radius_i, volume, gap, theta, gamma),
-            }
+            },
         }
     }
 }
@@ -111,7 +211,7 @@ impl BridgeModel for PendularBridge {
         account: &mut LiquidAccount,
     ) {
         form_or_rupture(k, history, account, |volume| {
-            Self::rupture_distance(k.radius_i, k.radius_j, volume, p.contact_angle)
+            self.rupture_distance(k.radius_i, k.radius_j, volume, p.contact_angle)
         });
     }
 
@@ -123,7 +223,7 @@ impl BridgeModel for PendularBridge {
         history: &ContactHistory,
     ) -> f64 {
         match history.bridge {
-            Some(b) => Self::static_force(
+            Some(b) => self.static_force(
                 k,
                 b.volume,
                 k.gap(),
@@ -132,6 +232,24 @@ impl BridgeModel for PendularBridge {
             ),
             None => 0.0,
         }
+    }
+
+    /// Willett's eqs 52/53 are ≤ (1 + θ/2)(V^{1/3} + 0.1 V^{2/3}/R) with R ≥ `min_radius` for
+    /// any pair or the wall, and Lian's eq 51 is below it; the exact fold differs from
+    /// Willett's fit by −9 … +4 % over θ ≤ 40°, size ratios 1–4 and the plate
+    /// (paper/young_laplace/rupture_map.md): 25 % margin.
+    fn rupture(&self, r_i: f64, r_j: Option<f64>, volume: f64, contact_angle: f64) -> Option<f64> {
+        Some(self.rupture_distance(r_i, r_j, volume, contact_angle))
+    }
+
+    fn range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64 {
+        let margin = match self.rupture {
+            BridgeRupture::Exact => 1.25,
+            BridgeRupture::Willett | BridgeRupture::Lian => 1.0,
+        };
+        margin
+            * (1.0 + 0.5 * contact_angle)
+            * (volume.cbrt() + 0.1 * volume.powf(2.0 / 3.0) / min_radius)
     }
 }
 
@@ -190,61 +308,19 @@ pub(crate) fn form_or_rupture(
     }
 }
 
-/// Constant-volume bridge whose force and rupture distance come from the exact Young–Laplace
-/// solution, through the shipped table ([`crate::capillary::table::CapillaryTable::builtin`],
-/// interpolated in V*, S/S_c, θ and size ratio; built once with GSL). Life cycle and liquid
-/// bookkeeping as [`PendularBridge`]. In contact (gap ≤ 0) the force is the exact one at
-/// touching, not eq 59/60; across a gap the table replaces Rabinovich eqs 33/43, and the
-/// exact fold replaces Willett's rupture distance (paper/young_laplace/ says how they differ).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ExactBridge;
-
-impl BridgeModel for ExactBridge {
-    const BEYOND_CONTACT: bool = true;
-
-    fn pending(&self, gap: f64, history: &ContactHistory) -> bool {
-        life_cycle_pending(gap, history)
-    }
-
-    fn update(
-        &self,
-        k: &Kinematics,
-        p: &PairMaterial,
-        history: &mut ContactHistory,
-        account: &mut LiquidAccount,
-    ) {
-        let table = crate::capillary::table::CapillaryTable::builtin();
-        form_or_rupture(k, history, account, |volume| {
-            table.rupture_distance(k.radius_i, k.radius_j, volume, p.contact_angle)
-        });
-    }
-
-    fn capillary(
-        &self,
-        k: &Kinematics,
-        p: &PairMaterial,
-        liquid: &Liquid,
-        history: &ContactHistory,
-    ) -> f64 {
-        match history.bridge {
-            Some(b) => crate::capillary::table::CapillaryTable::builtin().force(
-                k.radius_i,
-                k.radius_j,
-                b.volume,
-                k.gap(),
-                p.contact_angle,
-                liquid.surface_tension,
-            ),
-            None => 0.0,
-        }
-    }
-}
-
 /// No viscous force.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoViscous;
 
+impl SubModel for NoViscous {
+    const CONVENTIONS: &'static [&'static str] = &[];
+    fn from_conventions(_c: &Conventions) -> Self {
+        NoViscous
+    }
+}
+
 impl ViscousModel for NoViscous {
+    const ACTIVE: bool = false;
     fn viscous(&self, _k: &Kinematics, _liquid: &Liquid) -> (f64, Vec3) {
         (0.0, Vec3::zeros())
     }
@@ -257,21 +333,51 @@ impl ViscousModel for NoViscous {
 /// - normal  F_n = 6πμR* v_n R*/H (repulsive on approach, attractive on separation),
 /// - tangential F_t = −(8/15 ln(R*/H) + 0.9588) 6πμR* v_t,
 ///
-/// with H = max(gap, H_min), H_min = 10⁻³ R* (3.3.2.2), and H = H_min in contact. The radius
-/// is the reduced radius R* of the contact mechanics (Reynolds lubrication: 6πμR*²v/h for
-/// two spheres; LIGGGHTS's viscous term uses R* too), not the capillary radius of eq 45.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NaseViscous;
+/// with H = max(gap, H_min), H_min = 10⁻³ R* (3.3.2.2). The radius is the reduced radius R*
+/// of the contact mechanics (Reynolds lubrication: 6πμR*²v/h for two spheres; LIGGGHTS's
+/// viscous term uses R* too), not the capillary radius of eq 45. `in_overlap` (the
+/// `viscous_in_overlap` convention): whether it acts while the solids overlap (δ > 0), with
+/// H = H_min there (the thesis, 3.3.2.2), or only across a gap (the lubrication film is
+/// squeezed out at contact, as in codes that switch it off with the Hertz force on).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NaseViscous {
+    pub in_overlap: bool,
+}
+
+impl Default for NaseViscous {
+    fn default() -> Self {
+        NaseViscous::from_conventions(&Conventions::THESIS)
+    }
+}
+
+impl SubModel for NaseViscous {
+    const CONVENTIONS: &'static [&'static str] = &["viscous_in_overlap"];
+    fn from_conventions(c: &Conventions) -> Self {
+        NaseViscous {
+            in_overlap: c.viscous_in_overlap,
+        }
+    }
+}
 
 impl NaseViscous {
     /// Lubrication gap H = max(gap, H_min) [m].
     pub fn clamped_gap(k: &Kinematics, liquid: &Liquid) -> f64 {
         k.gap().max(liquid.min_separation_ratio * k.reduced_radius)
     }
+
+    /// Whether the force acts at this overlap.
+    fn acts(&self, k: &Kinematics) -> bool {
+        self.in_overlap || k.overlap <= 0.0
+    }
 }
 
 impl ViscousModel for NaseViscous {
+    const ACTIVE: bool = true;
+
     fn viscous(&self, k: &Kinematics, liquid: &Liquid) -> (f64, Vec3) {
+        if !self.acts(k) {
+            return (0.0, Vec3::zeros());
+        }
         let r = k.reduced_radius;
         let h = Self::clamped_gap(k, liquid);
         let base = 6.0 * PI * liquid.viscosity * r;
@@ -281,13 +387,206 @@ impl ViscousModel for NaseViscous {
     }
 
     fn normal_damping(&self, k: &Kinematics, liquid: &Liquid) -> f64 {
+        if !self.acts(k) {
+            return 0.0;
+        }
         let r = k.reduced_radius;
         6.0 * PI * liquid.viscosity * r * r / Self::clamped_gap(k, liquid)
     }
 
     fn tangential_damping(&self, k: &Kinematics, liquid: &Liquid) -> f64 {
+        if !self.acts(k) {
+            return 0.0;
+        }
         let r = k.reduced_radius;
         let h = Self::clamped_gap(k, liquid);
         (8.0 / 15.0 * (r / h).ln() + 0.9588) * 6.0 * PI * liquid.viscosity * r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    const GAMMA: f64 = 0.073;
+    const THETA: f64 = 5.0 * PI / 180.0;
+
+    fn kinematics(r_i: f64, r_j: Option<f64>, overlap: f64) -> Kinematics {
+        Kinematics {
+            normal: Vec3::z(),
+            overlap,
+            relative_velocity: Vec3::new(0.05, 0.0, 0.1),
+            relative_angular_velocity: Vec3::zeros(),
+            reduced_radius: crate::material::reduced_radius(r_i, r_j),
+            reduced_mass: 1e-12,
+            radius_i: r_i,
+            radius_j: r_j,
+            dt: 0.0,
+        }
+    }
+
+    fn bridge(conventions: Conventions) -> PendularBridge {
+        PendularBridge::from_conventions(&conventions)
+    }
+
+    /// A bridge of the thesis: each 11 µm particle gives 16 % of α_s = 0.1 % of its volume.
+    fn thesis_volume(r: f64) -> f64 {
+        2.0 * 0.16 * 1e-3 * 4.0 / 3.0 * PI * r.powi(3)
+    }
+
+    /// Eq 60 with R* halves the in-contact force of equal spheres against eq 45's R = 2R*;
+    /// the wall keeps eq 59 (4πR_iγ cos θ) and the force across a gap (eq 43) is unchanged.
+    #[test]
+    fn contact_force_radius_convention() {
+        let r = 11e-6;
+        let v = thesis_volume(r);
+        let capillary = PendularBridge::default();
+        let reduced = bridge(Conventions {
+            contact_force_radius: ContactForceRadius::Reduced,
+            ..Conventions::THESIS
+        });
+        let k = kinematics(r, Some(r), 1e-9);
+        let f_capillary = capillary.static_force(&k, v, k.gap(), THETA, GAMMA);
+        let f_reduced = reduced.static_force(&k, v, k.gap(), THETA, GAMMA);
+        assert_relative_eq!(
+            f_capillary,
+            2.0 * PI * r * GAMMA * THETA.cos(),
+            max_relative = 1e-15
+        );
+        assert_relative_eq!(f_reduced, 0.5 * f_capillary, max_relative = 1e-15);
+        let wall = kinematics(r, None, 1e-9);
+        let f_wall = reduced.static_force(&wall, 0.5 * v, wall.gap(), THETA, GAMMA);
+        assert_relative_eq!(
+            f_wall,
+            4.0 * PI * r * GAMMA * THETA.cos(),
+            max_relative = 1e-15
+        );
+        let apart = kinematics(r, Some(r), -100e-9);
+        assert_eq!(
+            reduced.static_force(&apart, v, apart.gap(), THETA, GAMMA),
+            capillary.static_force(&apart, v, apart.gap(), THETA, GAMMA)
+        );
+    }
+
+    /// Willett and Lian rupture as closed_form's eqs 51–53 (eq 45's R; the wall 2R_i, ρ = 0),
+    /// the exact one as the table's; against the exact fold of 11–11 µm at α_s = 0.1 %, θ = 5°
+    /// (paper/young_laplace/thesis_conditions.md: S_c = 1243.1 nm, Willett +2.95 %, Lian
+    /// +1.82 %), within the table's interpolation.
+    #[test]
+    fn rupture_conventions() {
+        let (r, big) = (11e-6, 22e-6);
+        let v = thesis_volume(r);
+        let of = |bridge_rupture| {
+            bridge(Conventions {
+                bridge_rupture,
+                ..Conventions::THESIS
+            })
+        };
+        let (willett, lian, exact) = (
+            of(BridgeRupture::Willett),
+            of(BridgeRupture::Lian),
+            of(BridgeRupture::Exact),
+        );
+        for r_j in [Some(r), Some(big), None] {
+            let rc = cf::capillary_radius(r, r_j);
+            let expected_willett = match r_j {
+                Some(rj) if rj == r => cf::willett_rupture_equal(rc, v, THETA),
+                Some(rj) => cf::willett_rupture_unequal(rc, v, THETA, r / rj),
+                None => cf::willett_rupture_unequal(2.0 * r, v, THETA, 0.0),
+            };
+            assert_eq!(willett.rupture_distance(r, r_j, v, THETA), expected_willett);
+            assert_eq!(
+                lian.rupture_distance(r, r_j, v, THETA),
+                cf::lian_rupture(rc, v, THETA)
+            );
+            assert_eq!(
+                exact.rupture_distance(r, r_j, v, THETA),
+                CapillaryTable::builtin().rupture_distance(r, r_j, v, THETA)
+            );
+            // The neighbour-range bound covers every model.
+            for model in [willett, lian, exact] {
+                assert!(model.rupture_distance(r, r_j, v, THETA) <= model.range(v, THETA, r));
+            }
+        }
+        let s_exact = exact.rupture_distance(r, Some(r), v, THETA);
+        assert_relative_eq!(s_exact, 1243.1e-9, max_relative = 5e-3);
+        let err =
+            |model: PendularBridge| model.rupture_distance(r, Some(r), v, THETA) / s_exact - 1.0;
+        assert!((err(willett) - 0.0295).abs() < 3e-3, "{}", err(willett));
+        assert!((err(lian) - 0.0182).abs() < 3e-3, "{}", err(lian));
+    }
+
+    /// Rabinovich against the exact force of the same bridge (11–11 µm, α_s = 0.1 %, θ = 5°):
+    /// paper/young_laplace/thesis_conditions.md states eq 60 at +7.45 % of the exact force at
+    /// touching and eq 43 within 12.7 % over S/S_c ∈ [0⁺, 0.99]; the exact model gives the
+    /// table's force, in contact its value at touching.
+    #[test]
+    fn force_conventions() {
+        let r = 11e-6;
+        let v = thesis_volume(r);
+        let rabinovich = PendularBridge::default();
+        let exact = bridge(Conventions {
+            bridge_force: BridgeForce::Exact,
+            ..Conventions::THESIS
+        });
+        let table = CapillaryTable::builtin();
+        let s_c = table.rupture_distance(r, Some(r), v, THETA);
+        let touching = kinematics(r, Some(r), 1e-9);
+        let f_exact = exact.static_force(&touching, v, touching.gap(), THETA, GAMMA);
+        assert_eq!(f_exact, table.force(r, Some(r), v, 0.0, THETA, GAMMA));
+        let f_eq60 = rabinovich.static_force(&touching, v, touching.gap(), THETA, GAMMA);
+        assert!(
+            (f_eq60 / f_exact - 1.0 - 0.0745).abs() < 5e-3,
+            "{}",
+            f_eq60 / f_exact
+        );
+        for frac in [0.001, 0.1, 0.25, 0.5, 0.75, 0.9, 0.99] {
+            let k = kinematics(r, Some(r), -frac * s_c);
+            let a = rabinovich.static_force(&k, v, k.gap(), THETA, GAMMA);
+            let b = exact.static_force(&k, v, k.gap(), THETA, GAMMA);
+            assert_eq!(b, table.force(r, Some(r), v, k.gap(), THETA, GAMMA));
+            assert!(
+                (a / b - 1.0).abs() < 0.127 + 5e-3,
+                "S/S_c {frac}: {}",
+                a / b - 1.0
+            );
+        }
+    }
+
+    /// `viscous_in_overlap` off: no force and no damping while the solids overlap; across a
+    /// gap the same as on. On, in overlap, eqs 55/56 at H = H_min.
+    #[test]
+    fn viscous_in_overlap_convention() {
+        let liquid = Liquid::table_3_1();
+        let on = NaseViscous::default();
+        let off = NaseViscous::from_conventions(&Conventions {
+            viscous_in_overlap: false,
+            ..Conventions::THESIS
+        });
+        let r = 11e-6;
+        let overlap = kinematics(r, Some(r), 1e-9);
+        assert_eq!(off.viscous(&overlap, &liquid), (0.0, Vec3::zeros()));
+        assert_eq!(off.normal_damping(&overlap, &liquid), 0.0);
+        assert_eq!(off.tangential_damping(&overlap, &liquid), 0.0);
+        let (f_n, f_t) = on.viscous(&overlap, &liquid);
+        let rs = overlap.reduced_radius;
+        let h_min = liquid.min_separation_ratio * rs;
+        let base = 6.0 * PI * liquid.viscosity * rs;
+        assert_relative_eq!(f_n, base * 0.1 * rs / h_min, max_relative = 1e-12);
+        assert_relative_eq!(
+            f_t.x,
+            -(8.0 / 15.0 * (rs / h_min).ln() + 0.9588) * base * 0.05,
+            max_relative = 1e-12
+        );
+        for gap in [0.0, 1e-9, 100e-9] {
+            let k = kinematics(r, Some(r), -gap);
+            assert_eq!(off.viscous(&k, &liquid), on.viscous(&k, &liquid));
+            assert_eq!(
+                off.normal_damping(&k, &liquid),
+                on.normal_damping(&k, &liquid)
+            );
+            assert!(on.normal_damping(&k, &liquid) > 0.0);
+        }
     }
 }

@@ -8,6 +8,11 @@
 //! combinations that exist, dispatched once per force evaluation, outside the pair loop
 //! (`crate::engine::Simulation`), so only these combinations are monomorphised.
 //!
+//! A sub-model's options are run-time fields read from a [`Conventions`] value
+//! ([`SubModel::from_conventions`]); [`dispatch`] builds the law of a kind from them. A law's
+//! capabilities ([`Capabilities`]: adhesive, wet, viscous, friction, rolling, the conventions
+//! it reads) come from its sub-models' associated consts, through the same [`dispatch`].
+//!
 //! Sign conventions (all SI): `normal` n points from body i to body j; overlap δ > 0 means
 //! the solids interpenetrate, gap H = −δ; the normal approach velocity v_n = v_rel·n is
 //! positive when the bodies approach. A scalar normal force is positive when repulsive; the
@@ -21,8 +26,8 @@ pub mod tangential;
 pub use conventions::{
     BridgeForce, BridgeRupture, ContactForceRadius, Conventions, FrictionLimit, JkrBreak,
 };
-pub use liquid::{ExactBridge, NaseViscous, NoBridge, NoViscous, PendularBridge};
-pub use normal::{Hertz, Jkr, JkrGeometry, JkrNetLimit};
+pub use liquid::{NaseViscous, NoBridge, NoViscous, PendularBridge};
+pub use normal::{Hertz, Jkr, JkrGeometry};
 pub use tangential::{ConstantTorque, ConstantTorqueTwisting, Mindlin, NoFriction, NoRolling};
 
 use crate::material::{Liquid, PairMaterial};
@@ -113,6 +118,9 @@ pub struct NormalState {
     /// Tangent stiffness dF/dδ [N/m] and damping coefficient γ_n [kg/s], for dt estimates.
     pub stiffness: f64,
     pub damping: f64,
+    /// The contact is in tension: attached at negative overlap (δ < 0, JKR necking). The
+    /// tangential and rolling sub-models' `in_tension` options read it.
+    pub tension: bool,
 }
 
 /// Everything a law needs to move liquid between bodies and bridges.
@@ -126,8 +134,17 @@ pub struct LiquidAccount<'a> {
     pub j: Option<usize>,
 }
 
+/// What every sub-model has: the [`Conventions`] it reads, and its construction from them.
+pub trait SubModel: Copy + Send + Sync {
+    /// The [`Conventions`] fields (their scene names) this sub-model reads; a law reads the
+    /// union over its sub-models ([`Capabilities::conventions`]).
+    const CONVENTIONS: &'static [&'static str];
+    /// The sub-model with its options taken from `conventions`.
+    fn from_conventions(conventions: &Conventions) -> Self;
+}
+
 /// Normal contact sub-model.
-pub trait NormalModel: Copy + Send + Sync {
+pub trait NormalModel: SubModel {
     /// Whether it acts at negative overlap (JKR necking).
     const BEYOND_CONTACT: bool;
     /// Whether contacts are adhesive bonds (listed as bonds, e.g. for the damage ratio).
@@ -144,7 +161,9 @@ pub trait NormalModel: Copy + Send + Sync {
 }
 
 /// Tangential (sliding) sub-model: force on i [N].
-pub trait TangentialModel: Copy + Send + Sync {
+pub trait TangentialModel: SubModel {
+    /// Whether it exerts a force at all (false: the law is frictionless).
+    const ACTIVE: bool;
     fn tangential(
         &self,
         k: &Kinematics,
@@ -155,16 +174,25 @@ pub trait TangentialModel: Copy + Send + Sync {
 }
 
 /// Rolling resistance sub-model: torque on i [N·m] (its opposite acts on j).
-pub trait RollingModel: Copy + Send + Sync {
+pub trait RollingModel: SubModel {
+    /// Whether it exerts a torque at all (false: no rolling resistance).
+    const ACTIVE: bool;
     fn rolling(&self, k: &Kinematics, p: &PairMaterial, n: &NormalState) -> Vec3;
 }
 
 /// Liquid-bridge (static capillary) sub-model. Its life cycle (formation, rupture: liquid
 /// moves between bodies) runs in a sequential pass in (i, j) order before the force pass,
 /// so the force pass touches only its own pair and can run in parallel.
-pub trait BridgeModel: Copy + Send + Sync {
-    /// Whether a bridge acts across a gap.
+pub trait BridgeModel: SubModel {
+    /// Whether a bridge acts across a gap (true: the law is wet).
     const BEYOND_CONTACT: bool;
+    /// An upper bound of the rupture distance [m] of a bridge of at most `volume` [m³], contact
+    /// angle at most `contact_angle` [rad], between bodies of radius at least `min_radius`
+    /// (any pair or the wall); 0 without bridges. The neighbour range must cover it.
+    fn range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64;
+    /// Rupture distance [m] it gives a bridge of `volume` between bodies of radii `r_i` and
+    /// `r_j` (`None`: the wall); `None` without bridges.
+    fn rupture(&self, r_i: f64, r_j: Option<f64>, volume: f64, contact_angle: f64) -> Option<f64>;
     /// Whether [`BridgeModel::update`] may change `history` or the liquid at surface gap
     /// `gap` (= [`Kinematics::gap`]); where it is false, `update` is a no-op (so the engine
     /// can find the events in parallel and run only those in its sequential pass).
@@ -188,7 +216,9 @@ pub trait BridgeModel: Copy + Send + Sync {
 }
 
 /// Viscous (lubrication) sub-model, acting while a bridge exists.
-pub trait ViscousModel: Copy + Send + Sync {
+pub trait ViscousModel: SubModel {
+    /// Whether it exerts a force at all (false: no viscous force).
+    const ACTIVE: bool;
     /// Returns (normal force, positive repulsive [N]; tangential force on i [N]).
     fn viscous(&self, k: &Kinematics, liquid: &Liquid) -> (f64, Vec3);
     /// Damping coefficient c [kg/s] of the normal part at the current gap, for dt estimates.
@@ -232,8 +262,18 @@ pub struct Law<N, T, R, B, V> {
 pub trait PairLaw: Sync {
     /// Whether any part acts across a gap (the neighbour range must then cover it).
     const BEYOND_CONTACT: bool;
+    /// Attached contacts are adhesive bonds (the normal model's [`NormalModel::ADHESIVE`]).
     const ADHESIVE: bool;
+    /// It forms liquid bridges ([`BridgeModel::BEYOND_CONTACT`]).
     const WET: bool;
+    /// It has a viscous force, a tangential force, a rolling torque (their `ACTIVE`).
+    const VISCOUS: bool;
+    const FRICTION: bool;
+    const ROLLING: bool;
+    /// The [`Conventions`] fields it reads: its sub-models' [`SubModel::CONVENTIONS`], those of
+    /// the tangential and rolling models (which concern contacts in tension) only where the
+    /// normal model acts beyond contact, so that a tension exists.
+    fn conventions() -> Vec<&'static str>;
     /// Whether [`PairLaw::update_bridge`] may do anything at this gap (false: a no-op).
     fn bridge_pending(&self, gap: f64, history: &ContactHistory) -> bool;
     /// Bridge life cycle (sequential pass, fixed (i, j) order); a no-op for dry laws.
@@ -254,6 +294,17 @@ pub trait PairLaw: Sync {
     ) -> PairForce;
     /// Largest gap of an engaged dry contact (JKR necking) [m]; bridges are ranged separately.
     fn dry_range(&self, p: &PairMaterial, reduced_radius: f64) -> f64;
+    /// [`BridgeModel::range`] of its bridge model (0 for a dry law) [m].
+    fn bridge_range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64;
+    /// Rupture distance its bridge model gives a bridge of `volume` between bodies of radii
+    /// `r_i` and `r_j` (`None`: the wall) [m]; `None` for a dry law.
+    fn rupture_distance(
+        &self,
+        r_i: f64,
+        r_j: Option<f64>,
+        volume: f64,
+        contact_angle: f64,
+    ) -> Option<f64>;
 }
 
 impl<N, T, R, B, V> PairLaw for Law<N, T, R, B, V>
@@ -267,6 +318,29 @@ where
     const BEYOND_CONTACT: bool = N::BEYOND_CONTACT || B::BEYOND_CONTACT;
     const ADHESIVE: bool = N::ADHESIVE;
     const WET: bool = B::BEYOND_CONTACT;
+    const VISCOUS: bool = V::ACTIVE;
+    const FRICTION: bool = T::ACTIVE;
+    const ROLLING: bool = R::ACTIVE;
+
+    fn conventions() -> Vec<&'static str> {
+        let in_tension: &[&[&'static str]] = if N::BEYOND_CONTACT {
+            &[T::CONVENTIONS, R::CONVENTIONS]
+        } else {
+            &[]
+        };
+        let mut names: Vec<&'static str> = Vec::new();
+        for list in [N::CONVENTIONS, B::CONVENTIONS, V::CONVENTIONS]
+            .iter()
+            .chain(in_tension)
+        {
+            for name in *list {
+                if !names.contains(name) {
+                    names.push(name);
+                }
+            }
+        }
+        names
+    }
 
     fn bridge_pending(&self, gap: f64, history: &ContactHistory) -> bool {
         self.bridge.pending(gap, history)
@@ -317,26 +391,58 @@ where
     fn dry_range(&self, p: &PairMaterial, reduced_radius: f64) -> f64 {
         self.normal.range(p, reduced_radius)
     }
+
+    fn bridge_range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64 {
+        self.bridge.range(volume, contact_angle, min_radius)
+    }
+
+    fn rupture_distance(
+        &self,
+        r_i: f64,
+        r_j: Option<f64>,
+        volume: f64,
+        contact_angle: f64,
+    ) -> Option<f64> {
+        self.bridge.rupture(r_i, r_j, volume, contact_angle)
+    }
+}
+
+impl<N, T, R, B, V> Law<N, T, R, B, V>
+where
+    N: NormalModel,
+    T: TangentialModel,
+    R: RollingModel,
+    B: BridgeModel,
+    V: ViscousModel,
+{
+    /// Each sub-model with its options from `conventions`.
+    pub fn from_conventions(conventions: &Conventions) -> Self {
+        Law {
+            normal: N::from_conventions(conventions),
+            tangential: T::from_conventions(conventions),
+            rolling: R::from_conventions(conventions),
+            bridge: B::from_conventions(conventions),
+            viscous: V::from_conventions(conventions),
+        }
+    }
 }
 
 /// Hertz normal with restitution damping, no friction, no rolling resistance.
 pub type HertzFrictionlessLaw = Law<Hertz, NoFriction, NoRolling, NoBridge, NoViscous>;
 /// Dry Hertz–Mindlin with rolling resistance.
 pub type HertzLaw = Law<Hertz, Mindlin, ConstantTorque, NoBridge, NoViscous>;
-/// Dry adhesive JKR with Mindlin friction and rolling resistance (the thesis's dry agglomerate).
+/// Dry adhesive JKR with Mindlin friction and rolling resistance (the thesis's dry agglomerate;
+/// `dry_jkr_net_limit` too, with its preset conventions).
 pub type DryJkrLaw = Law<Jkr, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 /// [`DryJkrLaw`] whose torque also resists twisting, for forming agglomerates to rest.
 pub type DryJkrFormationLaw = Law<Jkr, Mindlin, ConstantTorqueTwisting, NoBridge, NoViscous>;
-/// [`DryJkrLaw`] with the limits on the net force (sensitivity study only).
-pub type DryJkrNetLimitLaw = Law<JkrNetLimit, Mindlin, ConstantTorque, NoBridge, NoViscous>;
 /// JKR normal alone (load/unload and sticking checks).
 pub type JkrFrictionlessLaw = Law<Jkr, NoFriction, NoRolling, NoBridge, NoViscous>;
-/// Hertz–Mindlin, rolling, pendular bridges and Nase lubrication (the thesis's wet agglomerate).
+/// Hertz–Mindlin, rolling, pendular bridges and Nase lubrication (the thesis's wet agglomerate;
+/// `wet_hertz_exact_bridge` too, with its preset conventions).
 pub type WetHertzBridgeLaw = Law<Hertz, Mindlin, ConstantTorque, PendularBridge, NaseViscous>;
 /// As [`WetHertzBridgeLaw`] without the viscous force (static-bridge checks).
 pub type WetHertzBridgeStaticLaw = Law<Hertz, Mindlin, ConstantTorque, PendularBridge, NoViscous>;
-/// Wet, with the exact (Young–Laplace table) capillary force and rupture distance.
-pub type WetHertzExactBridgeLaw = Law<Hertz, Mindlin, ConstantTorque, ExactBridge, NaseViscous>;
 
 /// The closed list of contact laws a scene can choose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -348,12 +454,14 @@ pub enum LawKind {
     JkrFrictionless,
     WetHertzBridge,
     WetHertzBridgeStatic,
-    /// Hertz–Mindlin + exact (Young–Laplace table) bridge + Nase viscous force.
+    /// [`LawKind::WetHertzBridge`] whose preset conventions take the bridge force and rupture
+    /// from the exact Young–Laplace table ([`LawKind::preset_conventions`]).
     WetHertzExactBridge,
     /// [`LawKind::DryJkr`] with the torque also resisting twisting (formation only).
     DryJkrFormation,
-    /// [`LawKind::DryJkr`] with the Coulomb and rolling limits on the net normal force
-    /// (sensitivity study). Last: checkpoints store a law by its position in this list.
+    /// [`LawKind::DryJkr`] whose preset conventions put the Coulomb and rolling limits on the
+    /// net normal force (sensitivity study; [`LawKind::preset_conventions`]). Last:
+    /// checkpoints store a law by its position in this list.
     DryJkrNetLimit,
 }
 
@@ -384,29 +492,88 @@ impl LawKind {
         }
     }
 
+    /// What this law's sub-models can do, from their associated consts.
+    pub fn capabilities(self) -> Capabilities {
+        struct Of;
+        impl LawVisitor for Of {
+            type Output = Capabilities;
+            fn visit<L: PairLaw>(self, _law: &L) -> Capabilities {
+                Capabilities {
+                    adhesive: L::ADHESIVE,
+                    wet: L::WET,
+                    viscous: L::VISCOUS,
+                    friction: L::FRICTION,
+                    rolling: L::ROLLING,
+                    beyond_contact: L::BEYOND_CONTACT,
+                    conventions: L::conventions(),
+                }
+            }
+        }
+        // The structure, hence the capabilities, does not depend on the conventions.
+        dispatch(self, &Conventions::THESIS, Of)
+    }
+
     /// Whether contacts of this law are adhesive bonds (JKR).
     pub fn adhesive(self) -> bool {
-        matches!(
-            self,
-            LawKind::DryJkr
-                | LawKind::DryJkrFormation
-                | LawKind::DryJkrNetLimit
-                | LawKind::JkrFrictionless
-        )
+        self.capabilities().adhesive
     }
 
     /// Whether this law forms liquid bridges.
     pub fn wet(self) -> bool {
-        matches!(
-            self,
-            LawKind::WetHertzBridge | LawKind::WetHertzBridgeStatic | LawKind::WetHertzExactBridge
-        )
+        self.capabilities().wet
     }
 
-    /// Whether this law has the Nase viscous force.
+    /// Whether this law has a viscous (lubrication) force.
     pub fn viscous(self) -> bool {
-        matches!(self, LawKind::WetHertzBridge | LawKind::WetHertzExactBridge)
+        self.capabilities().viscous
     }
+
+    /// Whether this law has a tangential (sliding friction) force.
+    pub fn has_friction(self) -> bool {
+        self.capabilities().friction
+    }
+
+    /// Whether this law has rolling resistance.
+    pub fn has_rolling(self) -> bool {
+        self.capabilities().rolling
+    }
+
+    /// Whether this law reads the [`Conventions`] field `name` (its scene name, e.g.
+    /// `"jkr_break"`): a scene that sets a convention its law does not read is refused.
+    pub fn reads_convention(self, name: &str) -> bool {
+        self.capabilities().conventions.contains(&name)
+    }
+
+    /// Whether this law reads the JKR options (`friction_limit`, `dashpot_in_tension`,
+    /// `jkr_break`; `tangential_in_tension` where it has friction or rolling).
+    pub fn uses_jkr(self) -> bool {
+        self.reads_convention("jkr_break")
+    }
+
+    /// Whether this law reads the bridge options (`contact_force_radius`, `bridge_force`,
+    /// `bridge_rupture`).
+    pub fn uses_bridge(self) -> bool {
+        self.reads_convention("bridge_rupture")
+    }
+}
+
+/// What a law can do, derived from its sub-models ([`LawKind::capabilities`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Capabilities {
+    /// Attached contacts are adhesive bonds (JKR).
+    pub adhesive: bool,
+    /// It forms liquid bridges.
+    pub wet: bool,
+    /// It has a viscous force.
+    pub viscous: bool,
+    /// It has a tangential force.
+    pub friction: bool,
+    /// It has rolling resistance.
+    pub rolling: bool,
+    /// Some part acts across a gap (the neighbour range must cover it).
+    pub beyond_contact: bool,
+    /// The [`Conventions`] fields it reads (scene names), in sub-model order.
+    pub conventions: Vec<&'static str>,
 }
 
 /// Calls `visitor` with the concrete law of `kind`: the one dispatch point.
@@ -415,17 +582,24 @@ pub trait LawVisitor {
     fn visit<L: PairLaw>(self, law: &L) -> Self::Output;
 }
 
-pub fn dispatch<V: LawVisitor>(kind: LawKind, visitor: V) -> V::Output {
+/// The kind gives the structure (which sub-models), `conventions` their options; the preset
+/// laws `dry_jkr_net_limit` and `wet_hertz_exact_bridge` share the structure of `dry_jkr` and
+/// `wet_hertz_bridge` and differ only by their [`LawKind::preset_conventions`], so with the
+/// same conventions they are the same law, bit for bit.
+pub fn dispatch<V: LawVisitor>(kind: LawKind, conventions: &Conventions, visitor: V) -> V::Output {
+    let c = conventions;
     match kind {
-        LawKind::HertzFrictionless => visitor.visit(&HertzFrictionlessLaw::default()),
-        LawKind::Hertz => visitor.visit(&HertzLaw::default()),
-        LawKind::DryJkr => visitor.visit(&DryJkrLaw::default()),
-        LawKind::DryJkrFormation => visitor.visit(&DryJkrFormationLaw::default()),
-        LawKind::DryJkrNetLimit => visitor.visit(&DryJkrNetLimitLaw::default()),
-        LawKind::JkrFrictionless => visitor.visit(&JkrFrictionlessLaw::default()),
-        LawKind::WetHertzBridge => visitor.visit(&WetHertzBridgeLaw::default()),
-        LawKind::WetHertzBridgeStatic => visitor.visit(&WetHertzBridgeStaticLaw::default()),
-        LawKind::WetHertzExactBridge => visitor.visit(&WetHertzExactBridgeLaw::default()),
+        LawKind::HertzFrictionless => visitor.visit(&HertzFrictionlessLaw::from_conventions(c)),
+        LawKind::Hertz => visitor.visit(&HertzLaw::from_conventions(c)),
+        LawKind::DryJkr | LawKind::DryJkrNetLimit => visitor.visit(&DryJkrLaw::from_conventions(c)),
+        LawKind::DryJkrFormation => visitor.visit(&DryJkrFormationLaw::from_conventions(c)),
+        LawKind::JkrFrictionless => visitor.visit(&JkrFrictionlessLaw::from_conventions(c)),
+        LawKind::WetHertzBridge | LawKind::WetHertzExactBridge => {
+            visitor.visit(&WetHertzBridgeLaw::from_conventions(c))
+        }
+        LawKind::WetHertzBridgeStatic => {
+            visitor.visit(&WetHertzBridgeStaticLaw::from_conventions(c))
+        }
     }
 }
 
@@ -436,7 +610,100 @@ pub fn restitution_damping(beta: f64, stiffness: f64, reduced_mass: f64) -> f64 
 
 #[cfg(test)]
 mod tests {
-    use super::LawKind;
+    use super::*;
+
+    /// The capabilities derived from the sub-models, law by law (formerly hand-kept lists).
+    #[test]
+    fn capabilities_follow_the_sub_models() {
+        use LawKind::*;
+        // (law, adhesive, wet, viscous, friction, rolling)
+        let expected = [
+            (HertzFrictionless, false, false, false, false, false),
+            (Hertz, false, false, false, true, true),
+            (DryJkr, true, false, false, true, true),
+            (DryJkrFormation, true, false, false, true, true),
+            (DryJkrNetLimit, true, false, false, true, true),
+            (JkrFrictionless, true, false, false, false, false),
+            (WetHertzBridge, false, true, true, true, true),
+            (WetHertzBridgeStatic, false, true, false, true, true),
+            (WetHertzExactBridge, false, true, true, true, true),
+        ];
+        assert_eq!(expected.len(), LawKind::ALL.len());
+        for (law, adhesive, wet, viscous, friction, rolling) in expected {
+            assert_eq!(law.adhesive(), adhesive, "{law:?}");
+            assert_eq!(law.wet(), wet, "{law:?}");
+            assert_eq!(law.viscous(), viscous, "{law:?}");
+            assert_eq!(law.has_friction(), friction, "{law:?}");
+            assert_eq!(law.has_rolling(), rolling, "{law:?}");
+            assert_eq!(law.uses_jkr(), adhesive, "{law:?}");
+            assert_eq!(law.uses_bridge(), wet, "{law:?}");
+            assert_eq!(
+                law.capabilities().beyond_contact,
+                adhesive || wet,
+                "{law:?}"
+            );
+            let c = law.capabilities().conventions;
+            assert_eq!(c.contains(&"tangential_in_tension"), adhesive && friction);
+            assert_eq!(c.contains(&"viscous_in_overlap"), viscous);
+        }
+    }
+
+    /// Every convention a sub-model says it reads is a field of [`Conventions`] (by its scene
+    /// name), and every field is read by some law.
+    #[test]
+    fn convention_names_are_fields() {
+        let value = serde_json::to_value(Conventions::THESIS).unwrap();
+        let fields: Vec<&str> = value
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        let mut read = Vec::new();
+        for law in LawKind::ALL {
+            for name in law.capabilities().conventions {
+                assert!(fields.contains(&name), "{law:?} reads {name}, not a field");
+                read.push(name);
+            }
+        }
+        for field in fields {
+            assert!(read.contains(&field), "no law reads {field}");
+        }
+    }
+
+    /// The preset laws are their base laws: the same structure, built from the conventions.
+    #[test]
+    fn presets_share_their_base_structure() {
+        struct Name;
+        impl LawVisitor for Name {
+            type Output = &'static str;
+            fn visit<L: PairLaw>(self, _law: &L) -> &'static str {
+                std::any::type_name::<L>()
+            }
+        }
+        let name = |law| dispatch(law, &Conventions::THESIS, Name);
+        assert_eq!(name(LawKind::DryJkrNetLimit), name(LawKind::DryJkr));
+        assert_eq!(
+            name(LawKind::WetHertzExactBridge),
+            name(LawKind::WetHertzBridge)
+        );
+        assert_ne!(name(LawKind::DryJkr), name(LawKind::DryJkrFormation));
+        let net = LawKind::DryJkrNetLimit.preset_conventions();
+        assert_eq!(
+            DryJkrLaw::from_conventions(&net).normal.friction_limit,
+            FrictionLimit::Net
+        );
+        let exact = LawKind::WetHertzExactBridge.preset_conventions();
+        let bridge = WetHertzBridgeLaw::from_conventions(&exact).bridge;
+        assert_eq!(
+            (bridge.force, bridge.rupture),
+            (BridgeForce::Exact, BridgeRupture::Exact)
+        );
+        assert_eq!(
+            WetHertzBridgeLaw::default().bridge,
+            PendularBridge::default()
+        );
+    }
 
     /// Checkpoints (bincode, `crate::io::checkpoint`) store a law by its position in the
     /// enum: a reordering would make old files decode as another law (a wet file written while

@@ -1,6 +1,9 @@
 //! Normal contact sub-models: Hertz with restitution damping, and JKR.
 
-use super::{ContactHistory, Kinematics, NormalModel, NormalState, restitution_damping};
+use super::{
+    ContactHistory, Conventions, FrictionLimit, JkrBreak, Kinematics, NormalModel, NormalState,
+    SubModel, restitution_damping,
+};
 use crate::material::PairMaterial;
 use std::f64::consts::PI;
 
@@ -10,6 +13,13 @@ use std::f64::consts::PI;
 /// zero (LIGGGHTS's default), so a fast unload can end with a small tension.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Hertz;
+
+impl SubModel for Hertz {
+    const CONVENTIONS: &'static [&'static str] = &[];
+    fn from_conventions(_c: &Conventions) -> Self {
+        Hertz
+    }
+}
 
 impl NormalModel for Hertz {
     const BEYOND_CONTACT: bool = false;
@@ -38,6 +48,7 @@ impl NormalModel for Hertz {
             limit_force: force.abs(),
             stiffness,
             damping,
+            tension: false,
         })
     }
 
@@ -166,23 +177,75 @@ impl JkrGeometry {
 
 /// JKR adhesive elastic normal contact (relations in [`JkrGeometry`]), with the restitution
 /// damping of eqs 6–9 on S_n = 2E*a. A contact forms when the surfaces touch (δ ≥ 0), then
-/// follows F(a(δ)) in compression and in tension (necking) down to δ_c, where it breaks.
-/// The Coulomb and rolling limits use F + 2F_c (Thornton & Yin 1991: sliding starts at
-/// |F_t| = μ(F_n + 2F_c)), which stays ≥ 4/9 F_c > 0 on the whole stable branch.
-/// With W = 0 it is Hertz. `NET_FORCE_LIMIT` = true is the sensitivity variant
-/// [`JkrNetLimit`].
-#[derive(Debug, Clone, Copy, Default)]
-pub struct JkrWith<const NET_FORCE_LIMIT: bool>;
+/// follows F(a(δ)) in compression and in tension (necking, δ < 0) down to its break point.
+/// With W = 0 it is Hertz. Its options (one [`Conventions`] each, read at run time):
+///
+/// - `friction_limit`, the normal force F_lim behind the Coulomb and rolling limits
+///   ([`FrictionLimit`]): |F + 2F_c| (Thornton & Yin 1991: sliding starts at
+///   |F_t| = μ(F_n + 2F_c); ≥ 4/9 F_c > 0 on the whole stable branch), the net |F|, the Hertz
+///   part (4/3)E*√(R*δ)δ of the overlap (0 in tension), or |F_el + 2F_c| without the dashpot
+///   (LAMMPS granular `jkr`, whose `F_pulloff` enters the tangential limit of the elastic
+///   force);
+/// - `dashpot_in_tension`: whether the eqs 6–9 damping acts while necking (δ < 0); off, the
+///   force in tension is the elastic F(a) exactly;
+/// - `jkr_break`, where the contact breaks ([`JkrBreak`]): JKR's critical overlap δ_c (eq 13
+///   with dδ/da = 0, a_c = a0/6^{2/3}, F = −(5/9)F_c), zero overlap, or the overlap of
+///   maximum tension, δ(a0/4^{1/3}) where F = −F_c (LAMMPS granular `jkr`, which breaks the
+///   bond at the pull-off force).
+///
+/// Whether the tangential spring and the rolling torque act in tension is theirs to know
+/// ([`NormalState::tension`], [`crate::contact::Mindlin`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Jkr {
+    pub friction_limit: FrictionLimit,
+    pub dashpot_in_tension: bool,
+    pub jkr_break: JkrBreak,
+}
 
-/// JKR with the Thornton & Yin limits (capdem's dry law).
-pub type Jkr = JkrWith<false>;
-/// JKR whose Coulomb and rolling limits use the net normal force |F| (the Hertz law's μ|F_n|
-/// applied to the adhesive force, as a code that adds cohesion to the normal force before the
-/// friction limit would do): near zero around F = 0, so bonds slide and roll far more easily.
-/// Only for the dry-strength sensitivity study (the thesis's JKR code is not public).
-pub type JkrNetLimit = JkrWith<true>;
+impl Default for Jkr {
+    fn default() -> Self {
+        Jkr::from_conventions(&Conventions::THESIS)
+    }
+}
 
-impl<const NET_FORCE_LIMIT: bool> NormalModel for JkrWith<NET_FORCE_LIMIT> {
+impl JkrGeometry {
+    /// Contact radius of maximum tension, a = a0/4^{1/3}, where F(a) = −F_c (dF/da = 0) [m].
+    pub fn max_tension_radius(&self) -> f64 {
+        self.equilibrium_radius() / 4f64.cbrt()
+    }
+
+    /// Overlap of maximum tension δ(a0/4^{1/3}) = (a0²/R*)(4^{-2/3} − (2/3)4^{-1/6})
+    /// ≈ −0.132 a0²/R* [m], between δ_c ≈ −0.275 a0²/R* and 0.
+    pub fn max_tension_overlap(&self) -> f64 {
+        self.overlap(self.max_tension_radius())
+    }
+}
+
+impl Jkr {
+    /// The overlap below which an attached contact breaks (≤ 0) [m].
+    pub fn break_overlap(&self, jkr: &JkrGeometry) -> f64 {
+        match self.jkr_break {
+            JkrBreak::CriticalOverlap => jkr.critical_overlap(),
+            JkrBreak::ZeroOverlap => 0.0,
+            JkrBreak::MaxTension => jkr.max_tension_overlap(),
+        }
+    }
+}
+
+impl SubModel for Jkr {
+    const CONVENTIONS: &'static [&'static str] =
+        &["friction_limit", "dashpot_in_tension", "jkr_break"];
+
+    fn from_conventions(c: &Conventions) -> Self {
+        Jkr {
+            friction_limit: c.friction_limit,
+            dashpot_in_tension: c.dashpot_in_tension,
+            jkr_break: c.jkr_break,
+        }
+    }
+}
+
+impl NormalModel for Jkr {
     const BEYOND_CONTACT: bool = true;
     const ADHESIVE: bool = true;
 
@@ -200,11 +263,17 @@ impl<const NET_FORCE_LIMIT: bool> NormalModel for JkrWith<NET_FORCE_LIMIT> {
             history.attached = true;
         }
         let c = jkr.adhesion_coefficient();
-        // δ_c < 0: only a contact in tension can break (and needs x_c).
+        // Every break point is ≤ 0: only a contact in tension can break (and needs x_c).
+        let tension = k.overlap < 0.0;
         let mut xc = None;
-        if k.overlap < 0.0 {
+        if tension {
             let (x, critical_overlap) = jkr.critical_root_and_overlap(c);
-            if k.overlap < critical_overlap {
+            let break_overlap = match self.jkr_break {
+                JkrBreak::CriticalOverlap => critical_overlap,
+                JkrBreak::ZeroOverlap => 0.0,
+                JkrBreak::MaxTension => jkr.max_tension_overlap(),
+            };
+            if k.overlap < break_overlap {
                 history.attached = false;
                 history.contact_radius = 0.0;
                 return None;
@@ -215,24 +284,37 @@ impl<const NET_FORCE_LIMIT: bool> NormalModel for JkrWith<NET_FORCE_LIMIT> {
         history.contact_radius = a;
         let elastic = jkr.force(a);
         let stiffness = 2.0 * p.e_star * a;
-        let damping = restitution_damping(p.beta, stiffness, k.reduced_mass);
+        let damping = if tension && !self.dashpot_in_tension {
+            0.0
+        } else {
+            restitution_damping(p.beta, stiffness, k.reduced_mass)
+        };
         let force = elastic + damping * k.normal_velocity();
+        let limit_force = match self.friction_limit {
+            FrictionLimit::TotalPlusPullOff => (force + 2.0 * jkr.pull_off_force()).abs(),
+            FrictionLimit::Net => force.abs(),
+            FrictionLimit::ElasticHertz => {
+                if tension {
+                    0.0
+                } else {
+                    4.0 / 3.0 * p.e_star * (k.reduced_radius * k.overlap).sqrt() * k.overlap
+                }
+            }
+            FrictionLimit::ElasticPlusPullOff => (elastic + 2.0 * jkr.pull_off_force()).abs(),
+        };
         Some(NormalState {
             force,
             elastic_force: elastic,
             contact_radius: a,
-            limit_force: if NET_FORCE_LIMIT {
-                force.abs()
-            } else {
-                (force + 2.0 * jkr.pull_off_force()).abs()
-            },
+            limit_force,
             stiffness,
             damping,
+            tension,
         })
     }
 
     fn range(&self, p: &PairMaterial, reduced_radius: f64) -> f64 {
-        -JkrGeometry::new(p, reduced_radius).critical_overlap()
+        -self.break_overlap(&JkrGeometry::new(p, reduced_radius))
     }
 }
 
@@ -271,37 +353,197 @@ mod tests {
         );
     }
 
-    /// The two limit conventions on one contact in compression, at zero net force and in
-    /// tension: Thornton & Yin |F + 2F_c|, the net variant |F|.
+    fn pair_material() -> PairMaterial {
+        let m = Material::table_3_1_particle();
+        PairMaterial::new(&m, &m, &Interaction::table_3_1_particle_particle())
+    }
+
+    /// One pair of the geometry's R* at `overlap`, approaching at `v_n`.
+    fn kinematics(j: &JkrGeometry, overlap: f64, v_n: f64) -> Kinematics {
+        Kinematics {
+            normal: crate::state::Vec3::z(),
+            overlap,
+            relative_velocity: v_n * crate::state::Vec3::z(),
+            relative_angular_velocity: crate::state::Vec3::zeros(),
+            reduced_radius: j.reduced_radius,
+            reduced_mass: 1e-12,
+            radius_i: 2.0 * j.reduced_radius,
+            radius_j: Some(2.0 * j.reduced_radius),
+            dt: 0.0,
+        }
+    }
+
+    fn attached() -> ContactHistory {
+        ContactHistory {
+            attached: true,
+            ..ContactHistory::default()
+        }
+    }
+
+    fn jkr(conventions: Conventions) -> Jkr {
+        Jkr::from_conventions(&conventions)
+    }
+
+    fn with_limit(friction_limit: FrictionLimit) -> Jkr {
+        jkr(Conventions {
+            friction_limit,
+            ..Conventions::THESIS
+        })
+    }
+
+    fn with_break(jkr_break: JkrBreak) -> Jkr {
+        jkr(Conventions {
+            jkr_break,
+            ..Conventions::THESIS
+        })
+    }
+
+    /// Every limit basis on one contact in compression (a = 2a0), at zero elastic force (a0)
+    /// and in tension (a = a0/2, δ < 0), moving (so the dashpot acts) and at rest:
+    /// Thornton & Yin |F + 2F_c|, the net |F|, the Hertz part (4/3)E*√(R*δ)δ (0 in tension)
+    /// and |F_el + 2F_c|. The force itself does not depend on the basis.
     #[test]
     fn friction_limit_conventions() {
-        let m = Material::table_3_1_particle();
-        let p = PairMaterial::new(&m, &m, &Interaction::table_3_1_particle_particle());
+        let p = pair_material();
         let j = geometry();
         let fc = j.pull_off_force();
         let a0 = j.equilibrium_radius();
         for &u in &[2.0, 1.0, 0.5] {
-            let k = Kinematics {
-                normal: crate::state::Vec3::z(),
-                overlap: j.overlap(u * a0),
-                relative_velocity: crate::state::Vec3::zeros(),
-                relative_angular_velocity: crate::state::Vec3::zeros(),
-                reduced_radius: j.reduced_radius,
-                reduced_mass: 1e-12,
-                radius_i: 2.0 * j.reduced_radius,
-                radius_j: Some(2.0 * j.reduced_radius),
-                dt: 0.0,
-            };
-            let mut h = ContactHistory {
-                attached: true,
-                ..ContactHistory::default()
-            };
-            let thornton = JkrWith::<false>.normal(&k, &p, &mut h.clone()).unwrap();
-            let net = JkrWith::<true>.normal(&k, &p, &mut h).unwrap();
-            assert_eq!(thornton.force, net.force);
-            assert_relative_eq!(thornton.limit_force, (net.force + 2.0 * fc).abs());
-            assert_relative_eq!(net.limit_force, net.force.abs());
+            for &v_n in &[0.0, 0.3] {
+                let delta = j.overlap(u * a0);
+                let k = kinematics(&j, delta, v_n);
+                let state = |limit| with_limit(limit).normal(&k, &p, &mut attached()).unwrap();
+                let thornton = state(FrictionLimit::TotalPlusPullOff);
+                let net = state(FrictionLimit::Net);
+                let hertz = state(FrictionLimit::ElasticHertz);
+                let elastic = state(FrictionLimit::ElasticPlusPullOff);
+                assert_eq!(thornton.force, net.force);
+                assert_eq!(thornton.force, hertz.force);
+                assert_eq!(thornton.force, elastic.force);
+                assert_eq!(thornton.tension, delta < 0.0);
+                let f = net.force;
+                if v_n == 0.0 {
+                    assert_eq!(f, net.elastic_force);
+                } else {
+                    assert!((f - net.elastic_force).abs() > 1e-6 * fc, "dashpot acts");
+                }
+                assert_relative_eq!(thornton.limit_force, (f + 2.0 * fc).abs());
+                assert_relative_eq!(net.limit_force, f.abs());
+                let hertz_part = if delta > 0.0 {
+                    4.0 / 3.0 * p.e_star * (j.reduced_radius * delta).sqrt() * delta
+                } else {
+                    0.0
+                };
+                assert_relative_eq!(hertz.limit_force, hertz_part, max_relative = 1e-12);
+                assert_relative_eq!(
+                    elastic.limit_force,
+                    (j.force(u * a0) + 2.0 * fc).abs(),
+                    max_relative = 1e-9
+                );
+                if u == 1.0 && v_n == 0.0 {
+                    // Zero net force: the net limit vanishes, Thornton & Yin's is 2F_c.
+                    assert!(net.limit_force < 1e-9 * fc);
+                    assert_relative_eq!(thornton.limit_force, 2.0 * fc, max_relative = 1e-9);
+                }
+            }
         }
+    }
+
+    /// The three break points: JKR's δ_c, zero overlap, and the overlap of maximum tension,
+    /// where F = −F_c at a = a0·4^{-1/3}. Just above the break the contact holds (with the
+    /// force of the theory there), just below it lets go; each law's range is that overlap.
+    #[test]
+    fn break_conventions() {
+        let p = pair_material();
+        let j = geometry();
+        let fc = j.pull_off_force();
+        let a0 = j.equilibrium_radius();
+        let critical = j.critical_overlap();
+        let max_tension = j.max_tension_overlap();
+        assert_relative_eq!(j.force(a0 / 4f64.cbrt()), -fc, max_relative = 1e-12);
+        assert_relative_eq!(
+            max_tension,
+            a0 * a0 / j.reduced_radius
+                * (4f64.powf(-2.0 / 3.0) - 2.0 / 3.0 * 4f64.powf(-1.0 / 6.0)),
+            max_relative = 1e-12
+        );
+        assert!(critical < max_tension && max_tension < 0.0);
+        let cases = [
+            (JkrBreak::CriticalOverlap, critical, -5.0 / 9.0),
+            (JkrBreak::MaxTension, max_tension, -1.0),
+        ];
+        for (rule, at, force_in_fc) in cases {
+            let law = with_break(rule);
+            assert_eq!(law.range(&p, j.reduced_radius), -at);
+            let mut h = attached();
+            let before = law
+                .normal(&kinematics(&j, at * (1.0 - 1e-9), 0.0), &p, &mut h)
+                .expect("holds just above its break");
+            assert!(h.attached && before.tension);
+            assert_relative_eq!(before.force, force_in_fc * fc, max_relative = 1e-3);
+            assert!(
+                law.normal(&kinematics(&j, at * (1.0 + 1e-9), 0.0), &p, &mut h)
+                    .is_none()
+            );
+            assert!(!h.attached);
+            // Detached, it does not re-form in tension.
+            assert!(
+                law.normal(&kinematics(&j, 0.5 * at, 0.0), &p, &mut h)
+                    .is_none()
+            );
+        }
+        // Maximum tension is a force extremum: the force just above it is closer to −F_c than
+        // anywhere else on the branch, and the critical rule still holds there.
+        let mut h = attached();
+        let beyond = with_break(JkrBreak::CriticalOverlap)
+            .normal(
+                &kinematics(&j, 0.5 * (critical + max_tension), 0.0),
+                &p,
+                &mut h,
+            )
+            .unwrap();
+        assert!(beyond.force > -fc && beyond.force < -5.0 / 9.0 * fc);
+        // Zero overlap: the slightest tension breaks it, touching holds (F = −8/9 F_c).
+        let law = with_break(JkrBreak::ZeroOverlap);
+        assert_eq!(law.range(&p, j.reduced_radius), 0.0);
+        let mut h = attached();
+        let touching = law.normal(&kinematics(&j, 0.0, 0.0), &p, &mut h).unwrap();
+        assert!(!touching.tension);
+        assert_relative_eq!(touching.force, -8.0 / 9.0 * fc, max_relative = 1e-6);
+        assert!(
+            law.normal(&kinematics(&j, -1e-15, 0.0), &p, &mut h)
+                .is_none()
+        );
+        assert!(!h.attached);
+    }
+
+    /// Dashpot off in tension: the force there is the elastic F(a) exactly, with no damping;
+    /// in compression the dashpot still acts.
+    #[test]
+    fn dashpot_in_tension_convention() {
+        let p = pair_material();
+        let j = geometry();
+        let a0 = j.equilibrium_radius();
+        let off = jkr(Conventions {
+            dashpot_in_tension: false,
+            ..Conventions::THESIS
+        });
+        let on = Jkr::default();
+        let tension = kinematics(&j, j.overlap(0.5 * a0), -0.3);
+        let n = off.normal(&tension, &p, &mut attached()).unwrap();
+        assert!(n.tension);
+        assert_eq!(n.force, n.elastic_force);
+        assert_eq!(n.damping, 0.0);
+        let damped = on.normal(&tension, &p, &mut attached()).unwrap();
+        assert_eq!(damped.elastic_force, n.elastic_force);
+        assert!(damped.damping > 0.0);
+        assert!((damped.force - n.force).abs() > 1e-6 * j.pull_off_force());
+        let compression = kinematics(&j, j.overlap(2.0 * a0), -0.3);
+        let a = off.normal(&compression, &p, &mut attached()).unwrap();
+        let b = on.normal(&compression, &p, &mut attached()).unwrap();
+        assert!(!a.tension);
+        assert_eq!(a.force, b.force);
+        assert_ne!(a.force, a.elastic_force);
     }
 
     #[test]

@@ -25,6 +25,8 @@
 //! assert!(sim.kinetic_energy() < 0.01 * 0.5 * sim.particles.mass[0] * 0.1f64.powi(2));
 //! ```
 
+#[cfg(test)]
+mod same_bits;
 pub mod scenes;
 pub mod verify;
 pub mod viscous;
@@ -32,7 +34,6 @@ pub mod viscous;
 pub use viscous::ViscousIntegration;
 use viscous::{Damper, ImplicitSolver, exponential_damping};
 
-use crate::contact::JkrGeometry;
 use crate::contact::{
     ContactHistory, Conventions, Kinematics, LawKind, LawVisitor, LiquidAccount, PairLaw,
     PendularBridge, dispatch,
@@ -601,10 +602,11 @@ impl Simulation {
         free + bridged
     }
 
-    /// Longest surface gap at which the scene's law can act [m]: JKR's |δ_c| for the
-    /// largest reduced radius, and for bridges an upper bound of Willett's rupture
-    /// distance (eqs 52/53 are ≤ (1 + θ/2)(V^{1/3} + 0.1 V^{2/3}/R) with R ≥ r_min for any
-    /// pair or the wall) over the largest bridge the scene's liquid allows.
+    /// Longest surface gap at which the scene's law can act [m]: its normal model's range
+    /// (JKR: the break overlap of its `jkr_break` convention, |δ_c| by default) for the largest
+    /// reduced radius, and its bridge model's bound of the rupture distance
+    /// ([`crate::contact::BridgeModel::range`]) over the largest bridge the scene's liquid
+    /// allows, the largest contact angle and the smallest radius.
     pub fn interaction_range(&self) -> f64 {
         let p = &self.particles;
         if p.is_empty() {
@@ -612,47 +614,57 @@ impl Simulation {
         }
         let r_max = p.radius.iter().cloned().fold(0.0, f64::max);
         let r_min = p.radius.iter().cloned().fold(f64::INFINITY, f64::min);
-        let mut range: f64 = 0.0;
-        let law = self.config.law;
         let nm = self.config.materials.particles.len() as u16;
-        if law.adhesive() {
-            for a in 0..nm {
-                for b in 0..nm {
-                    let j = JkrGeometry::new(self.table.particle_particle(a, b), 0.5 * r_max);
-                    range = range.max(-j.critical_overlap());
+        let mut theta: f64 = 0.0;
+        for a in 0..nm {
+            for b in 0..nm {
+                theta = theta.max(self.table.particle_particle(a, b).contact_angle);
+            }
+            theta = theta.max(self.table.particle_wall(a).contact_angle);
+        }
+        let share = self.bridge_share.iter().cloned().fold(0.0, f64::max);
+        let existing = self
+            .contacts()
+            .filter_map(|(_, h)| h.bridge.map(|b| b.volume))
+            .fold(0.0, f64::max);
+        let volume = (2.0 * share).max(existing);
+        struct Range<'a> {
+            sim: &'a Simulation,
+            nm: u16,
+            r_max: f64,
+            r_min: f64,
+            volume: f64,
+            theta: f64,
+        }
+        impl LawVisitor for Range<'_> {
+            type Output = f64;
+            fn visit<L: PairLaw>(self, law: &L) -> f64 {
+                let table = &self.sim.table;
+                let mut range: f64 = 0.0;
+                if L::BEYOND_CONTACT {
+                    for a in 0..self.nm {
+                        for b in 0..self.nm {
+                            let pm = table.particle_particle(a, b);
+                            range = range.max(law.dry_range(pm, 0.5 * self.r_max));
+                        }
+                        range = range.max(law.dry_range(table.particle_wall(a), self.r_max));
+                    }
                 }
-                let j = JkrGeometry::new(self.table.particle_wall(a), r_max);
-                range = range.max(-j.critical_overlap());
+                if L::WET && self.volume > 0.0 {
+                    range = range.max(law.bridge_range(self.volume, self.theta, self.r_min));
+                }
+                range
             }
         }
-        if law.wet() {
-            let share = self.bridge_share.iter().cloned().fold(0.0, f64::max);
-            let existing = self
-                .contacts()
-                .filter_map(|(_, h)| h.bridge.map(|b| b.volume))
-                .fold(0.0, f64::max);
-            let v = (2.0 * share).max(existing);
-            let mut theta: f64 = 0.0;
-            for a in 0..nm {
-                for b in 0..nm {
-                    theta = theta.max(self.table.particle_particle(a, b).contact_angle);
-                }
-                theta = theta.max(self.table.particle_wall(a).contact_angle);
-            }
-            if v > 0.0 {
-                // The exact fold differs from Willett's fit by −9 … +4 % over θ ≤ 40° and size
-                // ratios 1–4 and the plate (paper/young_laplace/rupture_map.md): 25 % margin.
-                let margin = if law == LawKind::WetHertzExactBridge {
-                    1.25
-                } else {
-                    1.0
-                };
-                range = range.max(
-                    margin * (1.0 + 0.5 * theta) * (v.cbrt() + 0.1 * v.powf(2.0 / 3.0) / r_min),
-                );
-            }
-        }
-        range
+        let range = Range {
+            sim: self,
+            nm,
+            r_max,
+            r_min,
+            volume,
+            theta,
+        };
+        dispatch(self.config.law, &self.config.conventions, range)
     }
 
     fn rebuild_neighbors(&mut self) {
@@ -723,7 +735,8 @@ impl Simulation {
         } else {
             0.0
         };
-        dispatch(self.config.law, Pass { sim: self, dt });
+        let conventions = self.config.conventions;
+        dispatch(self.config.law, &conventions, Pass { sim: self, dt });
     }
 
     /// The pair loop, monomorphised once per law of [`LawKind`]. Three passes:
@@ -1343,8 +1356,9 @@ impl Simulation {
         best
     }
 
-    /// Liquid-bridge rupture distance this engine would give a bridge of `volume`
-    /// between particles i and j (`None`: the wall) [m].
+    /// Liquid-bridge rupture distance this engine's law (its `bridge_rupture` convention)
+    /// would give a bridge of `volume` between particles i and j (`None`: the wall) [m];
+    /// Willett's (eqs 52/53) for a dry law.
     pub fn rupture_distance(&self, i: usize, j: Option<usize>, volume: f64) -> f64 {
         let p = &self.particles;
         let theta = match j {
@@ -1355,7 +1369,33 @@ impl Simulation {
             }
             None => self.table.particle_wall(p.material[i]).contact_angle,
         };
-        PendularBridge::rupture_distance(p.radius[i], j.map(|j| p.radius[j]), volume, theta)
+        struct Rupture {
+            r_i: f64,
+            r_j: Option<f64>,
+            volume: f64,
+            theta: f64,
+        }
+        impl LawVisitor for Rupture {
+            type Output = f64;
+            fn visit<L: PairLaw>(self, law: &L) -> f64 {
+                law.rupture_distance(self.r_i, self.r_j, self.volume, self.theta)
+                    .unwrap_or_else(|| {
+                        PendularBridge::willett_rupture_distance(
+                            self.r_i,
+                            self.r_j,
+                            self.volume,
+                            self.theta,
+                        )
+                    })
+            }
+        }
+        let rupture = Rupture {
+            r_i: p.radius[i],
+            r_j: j.map(|j| p.radius[j]),
+            volume,
+            theta,
+        };
+        dispatch(self.config.law, &self.config.conventions, rupture)
     }
 }
 
