@@ -1309,7 +1309,9 @@ impl Simulation {
     /// of c only with explicit viscous integration) and a bound from
     /// the materials for the smallest particle: Hertz at the peak overlap of an impact at the
     /// current largest speed (at least 1 m/s) and, with lubrication, 2m*/c with
-    /// c = 6πμR*²/H_min.
+    /// c = 6πμR*²/H_min. The conventions do not move this bound: they switch damping off
+    /// (dashpot in tension, viscous force in overlap), never on, and an approaching bridge
+    /// still meets H = H_min before contact.
     pub fn stable_time_step_estimate(&self) -> f64 {
         let p = &self.particles;
         let mut best = self.contact_stable_dt;
