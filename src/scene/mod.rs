@@ -213,40 +213,24 @@ impl ConventionsSpec {
         }
     }
 
-    /// The keys set here that only JKR normal models have.
-    fn jkr_keys(&self) -> Vec<&'static str> {
-        let mut keys = Vec::new();
-        if self.friction_limit.is_some() {
-            keys.push("friction_limit");
-        }
-        if self.dashpot_in_tension.is_some() {
-            keys.push("dashpot_in_tension");
-        }
-        if self.tangential_in_tension.is_some() {
-            keys.push("tangential_in_tension");
-        }
-        if self.jkr_break.is_some() {
-            keys.push("jkr_break");
-        }
-        keys
-    }
-
-    /// The keys set here that only wet laws have.
-    fn wet_keys(&self) -> Vec<&'static str> {
-        let mut keys = Vec::new();
-        if self.viscous_in_overlap.is_some() {
-            keys.push("viscous_in_overlap");
-        }
-        if self.contact_force_radius.is_some() {
-            keys.push("contact_force_radius");
-        }
-        if self.bridge_force.is_some() {
-            keys.push("bridge_force");
-        }
-        if self.bridge_rupture.is_some() {
-            keys.push("bridge_rupture");
-        }
-        keys
+    /// The keys set here, by their scene names.
+    fn set_keys(&self) -> Vec<&'static str> {
+        [
+            ("friction_limit", self.friction_limit.is_some()),
+            ("dashpot_in_tension", self.dashpot_in_tension.is_some()),
+            (
+                "tangential_in_tension",
+                self.tangential_in_tension.is_some(),
+            ),
+            ("jkr_break", self.jkr_break.is_some()),
+            ("viscous_in_overlap", self.viscous_in_overlap.is_some()),
+            ("contact_force_radius", self.contact_force_radius.is_some()),
+            ("bridge_force", self.bridge_force.is_some()),
+            ("bridge_rupture", self.bridge_rupture.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(key, set)| set.then_some(key))
+        .collect()
     }
 }
 
@@ -908,18 +892,26 @@ impl Scene {
             Some(law) if !self.particles.is_empty() => vec![law],
             _ => vec![laws.formation, laws.dry, laws.wet],
         };
-        let jkr = self.conventions.jkr_keys();
-        if let (Some(key), false) = (jkr.first(), used.iter().any(|l| l.adhesive())) {
-            return Err(InputError::Malformed {
-                field: format!("conventions.{key}"),
-                message: "is a JKR option, but no law of this scene has a JKR normal model".into(),
-            });
+        for key in self.conventions.set_keys() {
+            if !used.iter().any(|l| l.reads_convention(key)) {
+                let names: Vec<&str> = used.iter().map(|l| l.name()).collect();
+                return Err(InputError::Malformed {
+                    field: format!("conventions.{key}"),
+                    message: format!(
+                        "is set, but no law of this scene has it (laws: {})",
+                        names.join(", ")
+                    ),
+                });
+            }
         }
-        let wet = self.conventions.wet_keys();
-        if let (Some(key), false) = (wet.first(), used.iter().any(|l| l.wet())) {
+        if self.conventions.bridge_force == Some(BridgeForce::Exact)
+            && self.conventions.contact_force_radius == Some(ContactForceRadius::Reduced)
+        {
             return Err(InputError::Malformed {
-                field: format!("conventions.{key}"),
-                message: "is a liquid-bridge option, but no law of this scene is wet".into(),
+                field: "conventions.contact_force_radius".into(),
+                message: "is 'reduced', but bridge_force 'exact' takes the in-contact force \
+                          from the Young-Laplace table, not from eq 60"
+                    .into(),
             });
         }
         let f = &self.formation;
@@ -1142,13 +1134,13 @@ impl Scene {
             ("particle_particle", &self.particle_particle),
             ("particle_wall", &self.particle_wall),
         ] {
-            if spec.rolling_friction.is_some_and(|r| r > 0.0) && !law_has_rolling(law) {
+            if spec.rolling_friction.is_some_and(|r| r > 0.0) && !law.has_rolling() {
                 return Err(InputError::Malformed {
                     field: format!("{section}.rolling_friction"),
                     message: format!("is set, but law '{}' has no rolling resistance", law.name()),
                 });
             }
-            if spec.friction.is_some_and(|r| r > 0.0) && !law_has_friction(law) {
+            if spec.friction.is_some_and(|r| r > 0.0) && !law.has_friction() {
                 return Err(InputError::Malformed {
                     field: format!("{section}.friction"),
                     message: format!("is set, but law '{}' has no friction", law.name()),
@@ -1201,16 +1193,6 @@ impl Scene {
         sim.set_liquid_content(self.liquid_content.unwrap_or(0.0))?;
         Ok(sim)
     }
-}
-
-/// Whether `law` has a rolling-resistance sub-model.
-fn law_has_rolling(law: LawKind) -> bool {
-    !matches!(law, LawKind::HertzFrictionless | LawKind::JkrFrictionless)
-}
-
-/// Whether `law` has a tangential (friction) sub-model.
-fn law_has_friction(law: LawKind) -> bool {
-    !matches!(law, LawKind::HertzFrictionless | LawKind::JkrFrictionless)
 }
 
 /// Reads and checks a scene file; errors name the path, the line and the field.
