@@ -226,6 +226,8 @@ pub struct Simulation {
     range_stale: bool,
     /// Candidate pairs above which the force pass runs in parallel.
     parallel_min_pairs: usize,
+    /// Force passes that took the parallel path (not saved: a run's diagnostic).
+    parallel_passes: u64,
     /// Time integration of the viscous damping.
     viscous_integration: ViscousIntegration,
     /// Sparse solver of [`ViscousIntegration::ImplicitGlobal`].
@@ -326,6 +328,7 @@ impl Simulation {
             lost_contacts: 0,
             range_stale: true,
             parallel_min_pairs: PARALLEL_MIN_PAIRS,
+            parallel_passes: 0,
             viscous_integration: ViscousIntegration::Explicit,
             implicit: ImplicitSolver::default(),
             wall_results: Vec::new(),
@@ -469,6 +472,11 @@ impl Simulation {
     /// Non-idle contacts lost by the neighbour list (a bug if ever > 0).
     pub fn lost_contacts(&self) -> u64 {
         self.lost_contacts
+    }
+    /// Force passes so far that ran on the parallel path (paper/reliability.md, Threads:
+    /// the thread test checks that it ran).
+    pub fn parallel_passes(&self) -> u64 {
+        self.parallel_passes
     }
     /// Neighbour-list builds so far.
     pub fn neighbor_builds(&self) -> u64 {
@@ -740,6 +748,7 @@ impl Simulation {
         use rayon::prelude::*;
         // One thread: the sequential path (the same bits, see the determinism note above).
         let parallel = self.parallel();
+        self.parallel_passes += u64::from(parallel);
         let Simulation {
             particles,
             table,
