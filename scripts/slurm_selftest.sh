@@ -43,7 +43,7 @@ if [ "$(id -u)" -ne 0 ]; then
   command -v sudo >/dev/null || fail "the daemons are started by hand and need root (or sudo)"
   exec sudo -E CAPDEM="$BIN" bash "$0" "$@"
 fi
-say "$(dpkg-query -W -f '${Package} ${Version}, ' slurm-wlm munge 2>/dev/null || sinfo --version)"
+say "$(dpkg-query -W -f '${Package} ${Version}  ' slurm-wlm munge 2>/dev/null || sinfo --version)"
 
 # --- a one-node cluster on localhost ---------------------------------------------------
 WORK=$(mktemp -d /tmp/capdem-slurm.XXXXXX)
@@ -217,7 +217,7 @@ until [ -f "$WORK/cancelled/cases/$CASE/settings.json" ]; do
   w=$((w + 1))
   [ $w -lt $((5 * TIMEOUT)) ] || fail "task $VICTIM never started its impact"
 done
-sleep 2
+sleep 1
 [ ! -f "$WORK/cancelled/cases/$CASE/summary.json" ] ||
   fail "task $VICTIM finished before it was cancelled"
 scancel "${JOB}_$VICTIM"
@@ -229,7 +229,8 @@ done
 wait_job "$JOB"
 completed "$JOB" $(seq $SHARDS | grep -vx $VICTIM)
 [ ! -f "$WORK/cancelled/cases/$CASE/summary.json" ] || fail "the cancelled case has a summary"
-say "job array $JOB: task $VICTIM ($CASE) CANCELLED in its impact, the others done: $(($(date +%s) - t)) s"
+say "job array $JOB: task $VICTIM ($CASE) CANCELLED 1 s into its impact" \
+  "(the reference's: $(grep "^$CASE:" "$WORK/log/reference.log" | grep -o '[0-9.]* s wall')), the others done: $(($(date +%s) - t)) s"
 # Collect refuses a sweep with an unfinished case, and names it.
 if "$BIN" sweep collect "$WORK/cancelled" >/dev/null 2>"$WORK/log/collect.err"; then
   fail "collect accepted the sweep without the cancelled case"

@@ -3,10 +3,10 @@
 //! The engine's passes go parallel only above `PARALLEL_MIN_PAIRS` candidate pairs and with
 //! more than one thread (src/engine/mod.rs), which a 300-particle agglomerate never reaches.
 //! Here the committed 4000-particle agglomerates of paper/agglomerates/ (README there: formed
-//! and wetted as in thesis 3.3.3 and 3.4) hit the wall at 5.2 m/s, the thesis's highest
-//! speed (Table 4:1): from the first wall contact,
-//! a segment of `SEGMENT` steps runs on a 1-thread pool (the sequential path) and on a
-//! 2-thread pool (the parallel path), dry (JKR) and wet (0.1 %, lubrication integrated by
+//! and wetted as in thesis 3.3.3 and 3.4) hit the wall at 5.2 m/s, the highest speed of the
+//! thesis's grid (chapter 4, `THESIS_VELOCITIES` in src/sweep/mod.rs). From the first wall
+//! contact, a segment of `SEGMENT` steps runs on a 1-thread pool (the sequential path) and on
+//! a 2-thread pool (the parallel path), dry (JKR) and wet (0.1 %, lubrication integrated by
 //! implicit conjugate gradients), and the full engine state (particles, contact and bridge
 //! history, bincode: every f64 as its bits) must agree byte for byte.
 
@@ -33,6 +33,8 @@ struct Segment {
     steps_to_onset: u64,
     time_step: f64,
     wall_seconds: f64,
+    /// Neighbour-list builds in the run (parallel above 1024 particles, src/neighbors.rs).
+    neighbor_builds: u64,
     /// Bonds (JKR contacts, liquid bridges) at the first wall contact and at the end.
     bonds: (usize, usize),
 }
@@ -57,7 +59,7 @@ fn segment(file: &str, integration: ViscousIntegration, threads: usize) -> Segme
         let mut impact = Impact::with_integration(&agg, VELOCITY, None, None, GAP, integration)
             .expect("impact sets up");
         let sim = &mut impact.sim;
-        let start = sim.parallel_passes();
+        let (start, builds) = (sim.parallel_passes(), sim.neighbor_builds());
         let mut steps_to_onset = 0;
         while wall_contacts(sim) == 0 {
             sim.run(1).unwrap();
@@ -75,6 +77,7 @@ fn segment(file: &str, integration: ViscousIntegration, threads: usize) -> Segme
             steps_to_onset,
             bonds: (bonds_at_onset, sim.bonds().len()),
             time_step: sim.time_step(),
+            neighbor_builds: sim.neighbor_builds() - builds,
             wall_seconds: clock.elapsed().as_secs_f64(),
         }
     })
@@ -85,13 +88,14 @@ fn one_and_two_threads_agree(file: &str, integration: ViscousIntegration) {
     let two = segment(file, integration, 2);
     eprintln!(
         "{file} {integration:?}, dt {:.3e} s: onset after {} steps, {} candidate pairs, {} wall contacts \
-         and bonds {} → {} after {SEGMENT} more; parallel passes: {} on 1 thread ({:.1} s), {} of {} on 2 ({:.1} s)",
+         and bonds {} → {} after {SEGMENT} more, {} neighbour builds; parallel passes: {} on 1 thread ({:.1} s), {} of {} on 2 ({:.1} s)",
         one.time_step,
         one.steps_to_onset,
         one.candidate_pairs,
         one.wall_contacts,
         one.bonds.0,
         one.bonds.1,
+        one.neighbor_builds,
         one.parallel_passes,
         one.wall_seconds,
         two.parallel_passes,
