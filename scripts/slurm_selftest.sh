@@ -14,7 +14,8 @@
 # Environment: CAPDEM (binary, default target/release/capdem, built if missing), KEEP=1
 # keeps the scratch folder, SLURM_SELFTEST_TIMEOUT (seconds per wait, default 1800).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+SELF=$(realpath "$0")
+cd "$(dirname "$SELF")/.."
 REPO=$PWD
 BIN=${CAPDEM:-$REPO/target/release/capdem}
 [ -x "$BIN" ] || cargo build --release --bin capdem
@@ -41,7 +42,7 @@ fi
 # The daemons are started by hand, as root.
 if [ "$(id -u)" -ne 0 ]; then
   command -v sudo >/dev/null || fail "the daemons are started by hand and need root (or sudo)"
-  exec sudo -E CAPDEM="$BIN" bash "$0" "$@"
+  exec sudo -E CAPDEM="$BIN" bash "$SELF" "$@"
 fi
 say "$(dpkg-query -W -f '${Package} ${Version}  ' slurm-wlm munge 2>/dev/null || sinfo --version)"
 
@@ -53,7 +54,12 @@ cleanup() {
   local rc=$?
   set +e
   if [ -n "${SLURM_CONF:-}" ] && [ -f "$WORK/slurmctld.pid" ]; then
+    # Our own cluster (SLURM_CONF): cancel what is left, and let slurmd end its tasks.
     scancel --quiet --user=root 2>/dev/null
+    for _ in $(seq 50); do
+      [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break
+      sleep 0.2
+    done
   fi
   for pidfile in "$WORK/slurmd.pid" "$WORK/slurmctld.pid" "$WORK/munge/munged.pid"; do
     if [ -f "$pidfile" ]; then
