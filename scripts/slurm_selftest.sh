@@ -11,14 +11,18 @@
 #  3. the collected sweep has the same bytes (results.csv, every summary.json and
 #     timeseries.csv) as `capdem sweep run` of the same plan in one process.
 # Every daemon it started is stopped at the end, pass or fail. Exit status 0: passed.
-# Environment: CAPDEM (binary, default target/release/capdem, built if missing), KEEP=1
+# Environment: CAPDEM (binary; default target/release/capdem, built first), KEEP=1
 # keeps the scratch folder, SLURM_SELFTEST_TIMEOUT (seconds per wait, default 1800).
 set -euo pipefail
 SELF=$(realpath "$0")
 cd "$(dirname "$SELF")/.."
 REPO=$PWD
+# Without CAPDEM, the binary of this tree (cargo build: nothing to do when it is fresh).
+if [ -z "${CAPDEM:-}" ]; then
+  cargo build --release --quiet --bin capdem
+fi
 BIN=${CAPDEM:-$REPO/target/release/capdem}
-[ -x "$BIN" ] || cargo build --release --bin capdem
+[ -x "$BIN" ] || { echo "slurm_selftest: no binary $BIN" >&2; exit 1; }
 BIN=$(realpath "$BIN")
 TIMEOUT=${SLURM_SELFTEST_TIMEOUT:-1800}
 say() { echo "slurm_selftest: $*" >&2; }
