@@ -13,7 +13,6 @@
 use capdem::agglomerate::formation::AgglomerateFile;
 use capdem::engine::{ContactId, PARALLEL_MIN_PAIRS, Simulation, ViscousIntegration};
 use capdem::impact::run::Impact;
-use capdem::io::checkpoint;
 use std::path::Path;
 
 /// Steps after the first wall contact: 7.2 µs at the `capdem impact` default step at
@@ -47,7 +46,8 @@ fn wall_contacts(sim: &Simulation) -> usize {
 
 fn segment(file: &str, integration: ViscousIntegration, threads: usize) -> Segment {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
-    let agg: AgglomerateFile = checkpoint::load(&path).expect("committed agglomerate loads");
+    // AgglomerateFile::load reads the committed version-1 files too.
+    let agg = AgglomerateFile::load(&path).expect("committed agglomerate loads");
     assert_eq!(agg.state.particles.len(), 4000, "{file}");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
