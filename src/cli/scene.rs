@@ -25,7 +25,8 @@ pub enum Command {
         #[arg(long)]
         output: Option<PathBuf>,
     },
-    /// Checks a scene file and prints it with every value resolved, and its digest.
+    /// Checks a scene file and prints it with every value resolved, its digest, and what its
+    /// materials imply (Tabor numbers, pull-off forces, bond energies, time-step candidates).
     Check { scene: PathBuf },
 }
 
@@ -50,6 +51,10 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             Scene::check_text(&text)?;
             print!("{}", s.to_toml());
             eprintln!("{}: valid, digest {}", scene.display(), s.digest());
+            eprint!(
+                "what its materials imply (contact times at impact.velocity or 1 m/s):\n{}",
+                crate::scene::derived::to_text(&crate::scene::derived::derived(&s)?)
+            );
             Ok(())
         }
     }

@@ -15,6 +15,7 @@
 //! - an explicit-particle scene (`law`, `time_step` and `[[particles]]`): [`load`] builds the
 //!   [`Simulation`].
 
+pub mod derived;
 pub mod locate;
 pub mod reference;
 
@@ -801,7 +802,8 @@ impl Scene {
         Ok((radii, class))
     }
 
-    fn classes(&self) -> Result<Vec<ClassSpec>, InputError> {
+    /// The radius classes, checked (Table 3:3 if the file gives neither classes nor radii).
+    pub fn classes(&self) -> Result<Vec<ClassSpec>, InputError> {
         let classes = match &self.size_distribution.classes {
             Some(c) => c.clone(),
             None => Scene::thesis()
