@@ -50,8 +50,9 @@ pub const AGGLOMERATE_FILE_VERSION: u32 = 2;
 /// Standard gravity for the formation force (thesis 3.3.3) [m/s²].
 pub const GRAVITY: f64 = 9.81;
 
-/// When a stage counts as at rest.
+/// When a stage counts as at rest (a scene's `[formation.rest]` and `[wetting.rest]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct RestCriterion {
     /// Largest particle speed allowed [m/s].
     pub max_speed: f64,
@@ -68,6 +69,31 @@ impl Default for RestCriterion {
             window: 20e-6,
             check_every: 100,
         }
+    }
+}
+
+impl RestCriterion {
+    /// The criterion, its values checked (`prefix` names its table in errors).
+    pub fn checked(self, prefix: &str) -> Result<Self, InputError> {
+        check(
+            &format!("{prefix}.max_speed"),
+            self.max_speed,
+            "(0, inf) m/s",
+            |v| v > 0.0,
+        )?;
+        check(
+            &format!("{prefix}.window"),
+            self.window,
+            "(0, inf) s",
+            |v| v > 0.0,
+        )?;
+        check(
+            &format!("{prefix}.check_every"),
+            self.check_every as f64,
+            "[1, 1e9]",
+            |v| (1.0..=1e9).contains(&v),
+        )?;
+        Ok(self)
     }
 }
 

@@ -61,11 +61,7 @@ impl WetSettings {
         w.time_step = self.time_step;
         w.max_time = self.max_time;
         w.viscous_integration = self.viscous_integration;
-        w.rest = crate::scene::RestSpec {
-            max_speed: self.rest.max_speed,
-            window: self.rest.window,
-            check_every: self.rest.check_every,
-        };
+        w.rest = self.rest;
         if let Some(mu) = self.viscosity {
             scene.liquid.viscosity = Some(mu);
         }
@@ -144,7 +140,7 @@ pub fn wet_scene(
     let report: StageReport = run_to_rest(
         &mut sim,
         "wetting",
-        w.rest.criterion("wetting.rest")?,
+        w.rest.checked("wetting.rest")?,
         w.max_time,
         crate::agglomerate::formation::Watched::Bonded,
         progress,

@@ -260,58 +260,6 @@ pub struct SizeDistributionSpec {
     pub radii: Option<Vec<f64>>,
 }
 
-/// When a stage counts as at rest ([`RestCriterion`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RestSpec {
-    /// Largest particle speed allowed [m/s].
-    pub max_speed: f64,
-    /// Trailing simulated time over which every check must pass [s].
-    pub window: f64,
-    /// Steps between checks.
-    pub check_every: u64,
-}
-
-impl Default for RestSpec {
-    fn default() -> Self {
-        let r = RestCriterion::default();
-        RestSpec {
-            max_speed: r.max_speed,
-            window: r.window,
-            check_every: r.check_every,
-        }
-    }
-}
-
-impl RestSpec {
-    /// The criterion, its values checked (`prefix` names the table in errors).
-    pub fn criterion(&self, prefix: &str) -> Result<RestCriterion, InputError> {
-        check(
-            &format!("{prefix}.max_speed"),
-            self.max_speed,
-            "(0, inf) m/s",
-            |v| v > 0.0,
-        )?;
-        check(
-            &format!("{prefix}.window"),
-            self.window,
-            "(0, inf) s",
-            |v| v > 0.0,
-        )?;
-        check(
-            &format!("{prefix}.check_every"),
-            self.check_every as f64,
-            "[1, 1e9]",
-            |v| (1.0..=1e9).contains(&v),
-        )?;
-        Ok(RestCriterion {
-            max_speed: self.max_speed,
-            window: self.window,
-            check_every: self.check_every,
-        })
-    }
-}
-
 /// Formation of the dry agglomerate (thesis 3.3.3; [`crate::agglomerate::formation`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -332,7 +280,7 @@ pub struct FormationSpec {
     pub time_step: Option<f64>,
     /// Cap on each stage's simulated time [s].
     pub max_stage_time: f64,
-    pub rest: RestSpec,
+    pub rest: RestCriterion,
 }
 
 impl Default for FormationSpec {
@@ -347,7 +295,7 @@ impl Default for FormationSpec {
             reference_speed: crate::agglomerate::formation::FORMATION_REFERENCE_SPEED,
             time_step: f.time_step,
             max_stage_time: f.max_stage_time,
-            rest: RestSpec::default(),
+            rest: RestCriterion::default(),
         }
     }
 }
@@ -367,7 +315,7 @@ pub struct WettingSpec {
     pub viscous_integration: ViscousIntegration,
     /// Cap on simulated time [s].
     pub max_time: f64,
-    pub rest: RestSpec,
+    pub rest: RestCriterion,
 }
 
 impl Default for WettingSpec {
@@ -378,7 +326,7 @@ impl Default for WettingSpec {
             time_step: None,
             viscous_integration: ViscousIntegration::Explicit,
             max_time: 5e-3,
-            rest: RestSpec::default(),
+            rest: RestCriterion::default(),
         }
     }
 }
@@ -638,11 +586,7 @@ impl Scene {
         f.force_factor = settings.force_factor;
         f.time_step = settings.time_step;
         f.max_stage_time = settings.max_stage_time;
-        f.rest = RestSpec {
-            max_speed: settings.rest.max_speed,
-            window: settings.rest.window,
-            check_every: settings.rest.check_every,
-        };
+        f.rest = settings.rest;
     }
 
     /// This scene with `geometry`'s `[size_distribution]` and `[formation]`: the scene of a
@@ -744,7 +688,7 @@ impl Scene {
             insertion_packing: f.insertion_packing,
             force_factor: f.force_factor,
             time_step: f.time_step,
-            rest: f.rest.criterion("formation.rest")?,
+            rest: f.rest.checked("formation.rest")?,
             max_stage_time: f.max_stage_time,
         })
     }
@@ -952,7 +896,7 @@ impl Scene {
                 x > 0.0 && x <= 1e-6
             })?;
         }
-        f.rest.criterion("formation.rest")?;
+        f.rest.checked("formation.rest")?;
         self.radii()?;
         let w = &self.wetting;
         if let Some(a) = w.liquid_content {
@@ -971,7 +915,7 @@ impl Scene {
         check("wetting.max_time", w.max_time, "(0, 1] s", |x| {
             x > 0.0 && x <= 1.0
         })?;
-        w.rest.criterion("wetting.rest")?;
+        w.rest.checked("wetting.rest")?;
         self.validate_impact()?;
         self.validate_explicit(&materials)
     }
