@@ -313,6 +313,10 @@ impl AgglomerateFile {
     }
 }
 
+/// Most cells of the insertion grid (24 bytes each: 0.24 GB). 4000 Table 3:3 particles at the
+/// default packing 0.3 need about 11³ = 1.3e3 (cells of the largest diameter).
+pub const MAX_INSERTION_CELLS: f64 = 1e7;
+
 /// Seeded random sequential insertion of spheres of `radii` into a sphere of radius
 /// `container` about the origin, none overlapping, in decreasing radius order. Returns the
 /// centres (in the order of `radii`). Fails after `max_attempts` tries for one particle.
@@ -324,7 +328,20 @@ pub fn insert_in_sphere(
 ) -> Result<Vec<Vec3>, InputError> {
     let r_max = radii.iter().cloned().fold(0.0, f64::max);
     let cell = 2.0 * r_max;
-    let dim = ((2.0 * container / cell).ceil() as usize).max(1);
+    // The cell grid is bounded before it is allocated (issue 18: a packing of 1e-300 asked
+    // for more cells than memory holds).
+    let cells_per_axis = (2.0 * container / cell).ceil().max(1.0);
+    if !(cells_per_axis.powi(3) <= MAX_INSERTION_CELLS) {
+        return Err(InputError::out_of_range(
+            "insertion grid cells",
+            cells_per_axis.powi(3),
+            format!(
+                "[1, {MAX_INSERTION_CELLS:e}] (container radius {container:e} m over cells of \
+                 {cell:e} m): raise --insertion-packing"
+            ),
+        ));
+    }
+    let dim = cells_per_axis as usize;
     let index = |x: &Vec3| -> [usize; 3] {
         let mut c = [0; 3];
         for k in 0..3 {

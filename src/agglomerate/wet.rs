@@ -38,7 +38,13 @@ pub struct WetSettings {
     pub viscosity: Option<f64>,
     /// Time integration of the viscous damping while wetting (default explicit).
     pub viscous_integration: ViscousIntegration,
+    /// Bound on the projected steps, max_time / dt (refused above).
+    pub max_steps: f64,
 }
+
+/// Default [`WetSettings::max_steps`]. Basis: the committed wettings project at most 7.5e6
+/// steps (cap 5 ms at dt 0.67 ns, paper/sweep); 1e8 leaves a factor 13.
+pub const WET_MAX_STEPS: f64 = 1e8;
 
 impl WetSettings {
     pub fn new(liquid_content: f64) -> Self {
@@ -49,6 +55,7 @@ impl WetSettings {
             max_time: 5e-3,
             viscosity: None,
             viscous_integration: ViscousIntegration::Explicit,
+            max_steps: WET_MAX_STEPS,
         }
     }
 }
@@ -99,6 +106,8 @@ pub fn wet(
     settings: &WetSettings,
     progress: impl FnMut(f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+    check("--max-time", settings.max_time, "(0, inf) s", |t| t > 0.0)?;
+    check("--max-steps", settings.max_steps, "(0, inf)", |x| x > 0.0)?;
     let mut sim = wet_simulation(
         dry,
         settings.liquid_content,
@@ -106,6 +115,22 @@ pub fn wet(
         settings.viscosity,
         settings.viscous_integration,
     )?;
+    // Bounded before the run (issue 18: --viscosity 1e300 gave a step of 1.4e-310 s).
+    let steps = settings.max_time / sim.time_step();
+    if !(steps <= settings.max_steps) {
+        return Err(InputError::Malformed {
+            field: "projected steps".into(),
+            message: format!(
+                "the time cap {:e} s at dt {:e} s projects {steps:.3e} steps, above the bound {:e} \
+                 (raise it with --max-steps, shorten --max-time, or check --viscosity and \
+                 --time-step)",
+                settings.max_time,
+                sim.time_step(),
+                settings.max_steps
+            ),
+        }
+        .into());
+    }
     let report: StageReport = run_to_rest(
         &mut sim,
         "wetting",

@@ -11,6 +11,7 @@
 //! - Forces are returned as the magnitude of the attraction [N] (≥ 0); the thesis prints
 //!   them with a minus sign.
 
+use crate::error::InputError;
 use std::f64::consts::PI;
 
 /// Capillary radius of a pair, eq 45: R = 2 R1 R2/(R1+R2); for a wall (`r2 = None`) 2 R1.
@@ -133,6 +134,80 @@ pub fn lian_rupture(capillary_radius: f64, volume: f64, contact_angle: f64) -> f
 /// content as a fraction of particle volume. A pair's formation distance is the sum.
 pub fn formation_distance(radius: f64, liquid_content: f64) -> f64 {
     radius * ((1.0 + liquid_content).cbrt() - 1.0)
+}
+
+/// Largest dimensionless volume V* = V/R³ of a pendular bridge: at V* = (π/2)⁵ ≈ 9.56 the
+/// half-filling angle at contact, (2V*/π)^{1/4} (eq 44 at H = 0), reaches 90°: the liquid
+/// would wet a whole hemisphere of each sphere, where the toroidal geometry of eqs 42–44 and
+/// the rupture fits (eqs 51–53) no longer describe a bridge.
+pub const PENDULAR_VOLUME_LIMIT: f64 = 9.5631151779;
+
+/// Checks a closed form's inputs and result: the half-filling angle in (0, π/2) and the
+/// value finite. `law` names the law in the message.
+fn checked(law: &str, quantity: &str, value: f64, range: &str) -> Result<f64, InputError> {
+    crate::error::check(&format!("{law}: {quantity}"), value, range, |_| true)
+}
+
+/// Rabinovich's force (eq 43 between spheres with capillary radius R = `radius` of eq 45,
+/// eq 33 on a plate with `radius` the sphere's) with its validity checked: separation
+/// finite and ≥ 0, half-filling angle α in (0, π/2). Returns (force [N], α [rad]).
+pub fn rabinovich_checked(
+    radius: f64,
+    plate: bool,
+    volume: f64,
+    separation: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> Result<(f64, f64), InputError> {
+    let law = "rabinovich";
+    crate::error::check(
+        &format!("{law}: separation"),
+        separation,
+        "[0, inf) m",
+        |h| h >= 0.0,
+    )?;
+    let alpha = if plate {
+        filling_angle_sphere_plate(radius, volume, separation)
+    } else {
+        filling_angle_sphere_sphere(radius, volume, separation)
+    };
+    crate::error::check(
+        &format!("{law}: half-filling angle"),
+        alpha,
+        "(0, 1.5708) rad: a pendular bridge wets less than a hemisphere (eqs 42-44; \
+         smaller --volume)",
+        |a| a > 0.0 && a < 0.5 * PI,
+    )?;
+    let force = if plate {
+        rabinovich_sphere_plate(radius, volume, separation, contact_angle, surface_tension)
+    } else {
+        rabinovich_sphere_sphere(radius, volume, separation, contact_angle, surface_tension)
+    };
+    Ok((checked(law, "force", force, "finite N")?, alpha))
+}
+
+/// A rupture fit (eqs 51–53) with its validity checked: V* = V/R³ in
+/// (0, [`PENDULAR_VOLUME_LIMIT`]], the distance finite and > 0.
+pub fn rupture_checked(
+    law: &str,
+    capillary_radius: f64,
+    volume: f64,
+    rupture: impl FnOnce() -> f64,
+) -> Result<f64, InputError> {
+    let v_star = volume / capillary_radius.powi(3);
+    crate::error::check(
+        &format!("{law}: volume/R^3"),
+        v_star,
+        &format!(
+            "(0, {PENDULAR_VOLUME_LIMIT}]: beyond it the bridge is not pendular (half-filling \
+             angle at contact above 90°, eq 44; R the capillary radius of eq 45)"
+        ),
+        |v| v > 0.0 && v <= PENDULAR_VOLUME_LIMIT,
+    )?;
+    let s = rupture();
+    crate::error::check(&format!("{law}: rupture distance"), s, "(0, inf) m", |s| {
+        s > 0.0
+    })
 }
 
 #[cfg(test)]

@@ -26,6 +26,31 @@ use super::closed_form::{capillary_radius, rabinovich_sphere_sphere};
 use super::young_laplace::{self, BridgeError, BridgeSpec, SolverOptions};
 use crate::error::InputError;
 
+/// Largest ratio a table entry may hold. Basis: the ratios to the closed forms are O(1) by
+/// construction (module doc); the shipped table spans 0.29–1.33 (force) and 0.70–1.14
+/// (rupture); 10 leaves a factor 7.5.
+pub const MAX_TABLE_RATIO: f64 = 10.0;
+
+/// Why a table file was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    #[error("cannot read capillary table {path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("capillary table {path} is not a table's JSON: {message}")]
+    Json {
+        path: std::path::PathBuf,
+        message: String,
+    },
+    #[error("capillary table {path}: {source}")]
+    Invalid {
+        path: std::path::PathBuf,
+        source: InputError,
+    },
+}
+
 /// The grid of a table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TableGrid {
@@ -230,12 +255,72 @@ impl CapillaryTable {
         })
     }
 
-    /// Reads a table written by [`Self::save`].
-    pub fn load(path: &Path) -> std::io::Result<Self> {
-        let text = std::fs::read_to_string(path)?;
-        let table: Self = serde_json::from_str(&text)
-            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    /// Reads a table written by [`Self::save`] and checks it ([`Self::validate`]).
+    pub fn load(path: &Path) -> Result<Self, TableError> {
+        let text = std::fs::read_to_string(path).map_err(|source| TableError::Io {
+            path: path.into(),
+            source,
+        })?;
+        let table: Self = serde_json::from_str(&text).map_err(|e| TableError::Json {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
+        table.validate().map_err(|source| TableError::Invalid {
+            path: path.into(),
+            source,
+        })?;
         Ok(table.with_derived())
+    }
+
+    /// Checks a decoded table (issue 18: an edited table panicked, or was accepted with 1e308
+    /// or negative entries): every axis non-empty, finite and strictly increasing, fractions
+    /// and size ratios in [0, 1], angles in [0, π/2); array lengths the product of the axes;
+    /// every ratio NaN (no bridge) or in (0, [`MAX_TABLE_RATIO`]] (an attractive force and a
+    /// positive rupture distance).
+    pub fn validate(&self) -> Result<(), InputError> {
+        let g = &self.grid;
+        for (name, nodes, lo, hi) in [
+            ("grid.ln_volume", &g.ln_volume, f64::MIN, f64::MAX),
+            ("grid.separation_fraction", &g.separation_fraction, 0.0, 1.0),
+            ("grid.contact_angle", &g.contact_angle, 0.0, 0.5 * PI),
+            ("grid.size_ratio", &g.size_ratio, 0.0, 1.0),
+        ] {
+            if nodes.is_empty() {
+                return Err(InputError::Malformed {
+                    field: name.into(),
+                    message: "no nodes".into(),
+                });
+            }
+            for (k, &x) in nodes.iter().enumerate() {
+                let range = format!("[{lo}, {hi}], above the node before");
+                crate::error::check(&format!("{name}[{k}]"), x, &range, |x| {
+                    x >= lo && x <= hi && (k == 0 || x > nodes[k - 1])
+                })?;
+            }
+        }
+        let [nv, ns, nt, nk] = g.dims();
+        for (name, values, len) in [
+            ("rupture_ratio", &self.rupture_ratio, nv * nt * nk),
+            ("force_ratio", &self.force_ratio, nv * ns * nt * nk),
+        ] {
+            if values.len() != len {
+                return Err(InputError::Malformed {
+                    field: name.into(),
+                    message: format!("{} entries, the grid needs {len}", values.len()),
+                });
+            }
+            for (k, &x) in values.iter().enumerate() {
+                if !x.is_nan() {
+                    crate::error::check(
+                        &format!("{name}[{k}]"),
+                        x,
+                        &format!("(0, {MAX_TABLE_RATIO}] or null (no bridge)"),
+                        |x| x > 0.0 && x <= MAX_TABLE_RATIO,
+                    )?;
+                }
+            }
+        }
+        Ok(())
     }
 
     fn with_derived(mut self) -> Self {

@@ -220,6 +220,8 @@ fn options(s: &Solver) -> SolverOptions {
 
 fn force(a: ForceArgs) -> Result<(), Box<dyn std::error::Error>> {
     validate_common(&a.pair, a.volume, a.contact_angle)?;
+    // Every model needs a number here (issue 18: --model table --separation nan gave a force).
+    check("separation", a.separation, "finite m", |_| true)?;
     check("surface-tension", a.surface_tension, "(0, inf) N/m", |v| {
         v > 0.0
     })?;
@@ -259,43 +261,24 @@ fn force(a: ForceArgs) -> Result<(), Box<dyn std::error::Error>> {
             report.volume_enclosed_m3 = Some(b.volume_enclosed);
         }
         ForceModel::Rabinovich => {
-            check("separation", a.separation, "[0, inf) m", |v| v >= 0.0)?;
-            match r2 {
-                Some(r2) => {
-                    let r = cf::capillary_radius(a.pair.r1, Some(r2));
-                    report.force_N = cf::rabinovich_sphere_sphere(
-                        r,
-                        a.volume,
-                        a.separation,
-                        theta,
-                        a.surface_tension,
-                    );
-                    report.filling_angle_1_rad =
-                        Some(cf::filling_angle_sphere_sphere(r, a.volume, a.separation));
-                }
-                None => {
-                    report.force_N = cf::rabinovich_sphere_plate(
-                        a.pair.r1,
-                        a.volume,
-                        a.separation,
-                        theta,
-                        a.surface_tension,
-                    );
-                    report.filling_angle_1_rad = Some(cf::filling_angle_sphere_plate(
-                        a.pair.r1,
-                        a.volume,
-                        a.separation,
-                    ));
-                }
-            }
+            let (radius, plate) = match r2 {
+                Some(r2) => (cf::capillary_radius(a.pair.r1, Some(r2)), false),
+                None => (a.pair.r1, true),
+            };
+            let (force, alpha) = cf::rabinovich_checked(
+                radius,
+                plate,
+                a.volume,
+                a.separation,
+                theta,
+                a.surface_tension,
+            )?;
+            report.force_N = force;
+            report.filling_angle_1_rad = Some(alpha);
         }
         ForceModel::Table => {
-            let table = CapillaryTable::load(&a.solver.table).map_err(|e| {
-                format!(
-                    "cannot read table {}: {e} (build it with `capdem bridge table`)",
-                    a.solver.table.display()
-                )
-            })?;
+            let table = CapillaryTable::load(&a.solver.table)
+                .map_err(|e| format!("{e} (build it with `capdem bridge table`)"))?;
             table.check_domain(a.pair.r1, r2, a.volume, theta)?;
             report.force_N = table.force(
                 a.pair.r1,
@@ -322,7 +305,7 @@ fn rupture(a: RuptureArgs) -> Result<(), Box<dyn std::error::Error>> {
             let spec = BridgeSpec::new(a.pair.r1, r2, a.volume, 0.0, theta, 0.073);
             young_laplace::rupture(&spec, options(&a.solver))?.distance
         }
-        RuptureModel::Willett => match r2 {
+        RuptureModel::Willett => cf::rupture_checked("willett", r, a.volume, || match r2 {
             Some(r2) if r2 == a.pair.r1 => cf::willett_rupture_equal(r, a.volume, theta),
             Some(r2) => cf::willett_rupture_unequal(
                 r,
@@ -331,15 +314,13 @@ fn rupture(a: RuptureArgs) -> Result<(), Box<dyn std::error::Error>> {
                 a.pair.r1.min(r2) / a.pair.r1.max(r2),
             ),
             None => cf::willett_rupture_unequal(r, a.volume, theta, 0.0),
-        },
-        RuptureModel::Lian => cf::lian_rupture(r, a.volume, theta),
+        })?,
+        RuptureModel::Lian => {
+            cf::rupture_checked("lian", r, a.volume, || cf::lian_rupture(r, a.volume, theta))?
+        }
         RuptureModel::Table => {
-            let table = CapillaryTable::load(&a.solver.table).map_err(|e| {
-                format!(
-                    "cannot read table {}: {e} (build it with `capdem bridge table`)",
-                    a.solver.table.display()
-                )
-            })?;
+            let table = CapillaryTable::load(&a.solver.table)
+                .map_err(|e| format!("{e} (build it with `capdem bridge table`)"))?;
             table.check_domain(a.pair.r1, r2, a.volume, theta)?;
             table.rupture_distance(a.pair.r1, r2, a.volume, theta)
         }

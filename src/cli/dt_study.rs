@@ -2,11 +2,12 @@
 //! (raw CSV, Markdown tables, SVG figures).
 
 use crate::agglomerate::formation::AgglomerateFile;
+use crate::analysis::BondKind;
 use crate::dt_study::agglomerate::{LadderSettings, study_agglomerate};
 use crate::dt_study::two_body::{self, Model};
 use crate::dt_study::{agglomerate_report, report};
+use crate::impact::run::load_agglomerate_of;
 use crate::io::atomic::write_atomic;
-use crate::io::checkpoint;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -108,15 +109,18 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             let start = std::time::Instant::now();
             // The two ladders run on two threads (the build machine has two cores); each run's
             // wall time is its own.
-            let study = |path: &PathBuf| -> Result<_, String> {
-                let agg: AgglomerateFile = checkpoint::load(path).map_err(|e| e.to_string())?;
-                agg.check_version().map_err(|e| e.to_string())?;
+            // Both files are read and checked before either ladder starts: a wet file where
+            // the dry one is asked for (or the reverse) is refused, not studied under the
+            // wrong label.
+            let dry_agg = load_agglomerate_of(&dry, BondKind::Dry)?;
+            let wet_agg = load_agglomerate_of(&wet, BondKind::Wet)?;
+            let study = |agg: &AgglomerateFile| -> Result<_, String> {
                 let label = if agg.liquid_content > 0.0 {
                     format!("wet α_s = {} %", agg.liquid_content * 100.0)
                 } else {
                     "dry".to_string()
                 };
-                study_agglomerate(&label, &agg, &settings, |r| {
+                study_agglomerate(&label, agg, &settings, |r| {
                     eprintln!(
                         "{label}: dt {} ns: {} capture {:.4} bonds broken {:.4} KE {:.4}, {:.1} s ({:.0} s total)",
                         r.dt * 1e9,
@@ -131,8 +135,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 .map_err(|e| e.to_string())
             };
             let (dry_ladder, wet_ladder) = std::thread::scope(|s| {
-                let d = s.spawn(|| study(&dry));
-                let w = study(&wet);
+                let d = s.spawn(|| study(&dry_agg));
+                let w = study(&wet_agg);
                 (d.join().expect("dry ladder thread"), w)
             });
             let ladders = vec![dry_ladder?, wet_ladder?];

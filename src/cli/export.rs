@@ -38,7 +38,10 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
-    check("particles", args.particles as f64, "[1, inf)", |v| v >= 1.0)?;
+    // The same bound as `capdem form` (a count of 2^64 - 1 aborted on allocation).
+    check("particles", args.particles as f64, "[1, 1e6]", |v| {
+        (1.0..=1e6).contains(&v)
+    })?;
     check("liquid", args.liquid, "[0, 1)", |v| (0.0..1.0).contains(&v))?;
     check("speed", args.speed, "[0, inf) m/s", |v| v >= 0.0)?;
     check("dt", args.dt, "(0, inf) s", |v| v > 0.0)?;
@@ -54,7 +57,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     };
     match args.target {
         Target::Liggghts => {
-            std::fs::create_dir_all(&args.out)?;
+            crate::io::atomic::create_dir_all(&args.out)?;
             write_atomic(&args.out.join("data.capdem"), data_file(&scene).as_bytes())?;
             write_atomic(
                 &args.out.join("in.capdem"),

@@ -7,10 +7,12 @@
 
 use crate::agglomerate::formation::AgglomerateFile;
 use crate::engine::ViscousIntegration;
-use crate::impact::run::{Impact, ImpactCheckpoint, SERIES_FILE, checkpoint_path};
+use crate::impact::run::{
+    FinishedRun, Impact, ImpactCheckpoint, SERIES_FILE, checkpoint_path, load_agglomerate,
+    load_checkpoint,
+};
 use crate::impact::stopping::Verdict;
 use crate::io::atomic::write_atomic;
-use crate::io::checkpoint;
 use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -59,6 +61,134 @@ pub struct Args {
     /// Stop after this many samples in total, leaving a checkpoint (for tests and scripts).
     #[arg(long)]
     pub stop_after_samples: Option<u64>,
+    /// Run a --time-step above the engine's stable estimate (refused otherwise); the forced
+    /// step and the estimate are recorded in summary.json.
+    #[arg(long)]
+    pub force_time_step: bool,
+    /// Refuse a run whose projected step count (time cap / step) exceeds this.
+    #[arg(long, default_value_t = MAX_STEPS)]
+    pub max_steps: f64,
+    /// Refuse a run whose projected output (dumps, time series) exceeds this many GB.
+    #[arg(long, default_value_t = MAX_OUTPUT_GB)]
+    pub max_output_gb: f64,
+}
+
+/// Default bound on the projected steps of one run. Basis: the largest projection of the
+/// committed thesis grid is 3.5e6 steps (paper/sweep/thesis_wet_explicit, wet 0.1 % at 2 m/s:
+/// cap 2.35 ms at dt 0.67 ns); 1e8 leaves a factor 28.
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Default bound on the projected output [GB]. Basis: a 4000-particle dump pair (text + VTK)
+/// is about 2 MB and that largest grid case would write about 240 of them (0.5 GB) at the
+/// default --dump-every; 20 GB leaves a factor 40.
+pub const MAX_OUTPUT_GB: f64 = 20.0;
+
+/// Projected steps and output bytes of the rest of a run, refused beyond the bounds.
+fn check_projection(impact: &Impact, args: &Args) -> Result<(), crate::error::InputError> {
+    use crate::error::check;
+    check("--max-steps", args.max_steps, "(0, inf)", |x| x > 0.0)?;
+    check("--max-output-gb", args.max_output_gb, "(0, inf) GB", |x| {
+        x > 0.0
+    })?;
+    let st = impact.settings();
+    let steps = ((st.stopping.max_time - impact.sim.time()) / st.time_step).max(0.0);
+    if steps > args.max_steps {
+        return Err(crate::error::InputError::Malformed {
+            field: "projected steps".into(),
+            message: format!(
+                "the time cap {:e} s at dt {:e} s projects {steps:.3e} steps, above the bound \
+                 {:e} (raise it with --max-steps, or shorten --max-time)",
+                st.stopping.max_time, st.time_step, args.max_steps
+            ),
+        });
+    }
+    let samples = steps / st.sample_every as f64;
+    let dumps = if st.dump_every > 0 {
+        samples / st.dump_every as f64 + 2.0
+    } else {
+        2.0
+    };
+    // One dump pair's size from the current state (the text dump and the VTK file carry
+    // the same per-particle lines at every step), plus a time-series row per sample.
+    let (a, _, _) = impact.analyse_now();
+    let per_dump = impact.dump_bytes(&a) as f64;
+    let row = impact.ck.rows.last().map_or(200, |r| r.len() + 1) as f64;
+    let bytes = dumps * per_dump + samples * row;
+    if bytes > args.max_output_gb * 1e9 {
+        return Err(crate::error::InputError::Malformed {
+            field: "projected output".into(),
+            message: format!(
+                "{dumps:.3e} dumps of {:.3} MB and {samples:.3e} time-series rows project \
+                 {:.3e} GB, above the bound {} GB (raise it with --max-output-gb, or dump \
+                 less often with --dump-every)",
+                per_dump / 1e6,
+                bytes / 1e9,
+                args.max_output_gb
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// summary.json's text: the summary, and the forced time step when there was one.
+fn summary_text(impact: &Impact, s: &crate::analysis::Summary) -> String {
+    match impact.ck.forced_time_step {
+        None => s.to_json(),
+        Some(f) => {
+            let mut v = serde_json::to_value(s).expect("a Summary always serialises");
+            v["forced_time_step"] = serde_json::json!({
+                "time_step_s": f.time_step,
+                "stable_estimate_s": f.stable_estimate,
+            });
+            serde_json::to_string_pretty(&v).expect("JSON values serialise")
+        }
+    }
+}
+
+fn write_final_picture(
+    impact: &Impact,
+    out: &crate::impact::run::ImpactOutcome,
+    dir: &std::path::Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let s = &out.analysis.summary;
+    let title = format!(
+        "{} agglomerate at {} m/s, t = {:.1} µs: {} fragmented, {} fragments",
+        s.model,
+        impact.settings().velocity,
+        impact.sim.time() * 1e6,
+        s.fragmented_particles,
+        s.fragments
+    );
+    Ok(impact.write_picture(&dir.join("final.svg"), out, title)?)
+}
+
+/// `--resume` of a finished run: its files rewritten from the last checkpoint, nothing run.
+fn rewrite_finished(
+    impact: &mut Impact,
+    args: &Args,
+    done: &FinishedRun,
+) -> Result<(), Box<dyn std::error::Error>> {
+    impact.write_series(&args.output.join(SERIES_FILE))?;
+    write_atomic(
+        &args.output.join("summary.json"),
+        done.summary_json.as_bytes(),
+    )?;
+    let (analysis, _, wall) = impact.analyse_now();
+    let out = crate::impact::run::ImpactOutcome {
+        verdict: done.verdict,
+        analysis,
+        wall_contacts: wall,
+    };
+    write_final_picture(impact, &out, &args.output)?;
+    println!("{}", done.summary_json);
+    eprintln!(
+        "the run in {} had already finished ({:?} at t = {:.2} µs): nothing simulated, \
+         summary.json rewritten as it was",
+        args.output.display(),
+        done.verdict,
+        impact.sim.time() * 1e6
+    );
+    Ok(())
 }
 
 /// clap parser for `--viscous-integration`.
@@ -67,10 +197,10 @@ pub fn parse_integration(name: &str) -> Result<ViscousIntegration, String> {
 }
 
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
-    std::fs::create_dir_all(&args.output)?;
+    crate::io::atomic::create_dir_all(&args.output)?;
     let ck_path = checkpoint_path(&args.output);
     let mut impact = if args.resume {
-        let ck: ImpactCheckpoint = checkpoint::load(&ck_path)?;
+        let ck: ImpactCheckpoint = load_checkpoint(&ck_path)?;
         Impact::resume(ck)?
     } else {
         let path =
@@ -80,8 +210,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                     field: "AGGLOMERATE".into(),
                     message: "an agglomerate file is needed (or --resume)".into(),
                 })?;
-        let agg: AgglomerateFile = checkpoint::load(path)?;
-        agg.check_version()?;
+        let agg: AgglomerateFile = load_agglomerate(path)?;
         let velocity = args
             .velocity
             .ok_or_else(|| crate::error::InputError::Malformed {
@@ -100,11 +229,16 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             crate::error::check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
             imp.ck.settings.stopping.max_time = t;
         }
+        imp.check_time_step(args.force_time_step)?;
         imp.set_cg_tolerance(args.cg_tolerance)?;
         imp.ck.settings.dump_every = args.dump_every;
         imp.ck.settings.checkpoint_every = args.checkpoint_every;
         imp
     };
+    if let Some(done) = impact.ck.finished.clone() {
+        return rewrite_finished(&mut impact, &args, &done);
+    }
+    check_projection(&impact, &args)?;
     let st = *impact.settings();
     eprintln!(
         "impact at {} m/s, dt {:.4e} s, sample every {} steps, stopping {:?}",
@@ -153,7 +287,21 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     impact.write_series(&args.output.join(SERIES_FILE))?;
+    if let Some(out) = &outcome {
+        // The completion marker goes into the final checkpoint, written (atomically) before
+        // summary.json: a crash after it resumes to the same files, before it to the same run.
+        impact.ck.finished = Some(FinishedRun {
+            verdict: out.verdict,
+            summary_json: summary_text(&impact, &out.analysis.summary),
+        });
+    }
     impact.save_checkpoint(&ck_path)?;
+    eprintln!(
+        "energy guard: largest gain of the tracked energy {:.3e} of the incident kinetic energy \
+         (tolerance {})",
+        impact.ck.max_energy_gain,
+        crate::impact::guard::ENERGY_GAIN_TOLERANCE
+    );
     eprintln!(
         "{:.2} µs simulated in {wall_s:.1} s wall: {:.2} s per simulated µs ({} particles)",
         sim_us,
@@ -167,18 +315,10 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         );
         return Ok(());
     };
-    let s = &out.analysis.summary;
-    write_atomic(&args.output.join("summary.json"), s.to_json().as_bytes())?;
-    let title = format!(
-        "{} agglomerate at {} m/s, t = {:.1} µs: {} fragmented, {} fragments",
-        s.model,
-        st.velocity,
-        impact.sim.time() * 1e6,
-        s.fragmented_particles,
-        s.fragments
-    );
-    impact.write_picture(&args.output.join("final.svg"), &out, title)?;
-    println!("{}", s.to_json());
+    let text = &impact.ck.finished.as_ref().expect("set above").summary_json;
+    write_atomic(&args.output.join("summary.json"), text.as_bytes())?;
+    write_final_picture(&impact, &out, &args.output)?;
+    println!("{text}");
     match out.verdict {
         Verdict::Converged => eprintln!("converged at t = {:.2} µs", impact.sim.time() * 1e6),
         Verdict::TimeCap => eprintln!(

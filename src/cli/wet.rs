@@ -33,21 +33,24 @@ pub struct Args {
     #[arg(long, default_value = "explicit", value_parser = crate::cli::impact::parse_integration)]
     pub viscous_integration: crate::engine::ViscousIntegration,
     /// Cap on simulated time [s].
-    #[arg(long, default_value_t = 5e-3)]
+    #[arg(long, default_value_t = 5e-3, allow_hyphen_values = true)]
     pub max_time: f64,
     /// Characterisation JSON (default: OUTPUT with `.json` appended).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Refuse a wetting whose projected step count (--max-time / step) exceeds this.
+    #[arg(long, default_value_t = crate::agglomerate::wet::WET_MAX_STEPS)]
+    pub max_steps: f64,
 }
 
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
-    let dry: AgglomerateFile = checkpoint::load(&args.dry)?;
-    dry.check_version()?;
+    let dry: AgglomerateFile = crate::impact::run::load_agglomerate_of(&args.dry, BondKind::Dry)?;
     let settings = WetSettings {
         time_step: args.time_step,
         max_time: args.max_time,
         viscosity: args.viscosity,
         viscous_integration: args.viscous_integration,
+        max_steps: args.max_steps,
         ..WetSettings::new(args.liquid_content)
     };
     let bar = crate::cli::form::spinner();

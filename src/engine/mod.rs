@@ -186,6 +186,141 @@ pub struct SimulationState {
     pub external: ExternalForce,
 }
 
+impl SimulationState {
+    /// What a decoded state must hold before anything is built on it (issue 18: a file
+    /// whose checksum is right but one of whose arrays is one element short): every array
+    /// of the particle count, contact ids in range and in order, finite time and shares,
+    /// radii and masses positive, materials in the table, vectors finite.
+    pub fn validate(&self, materials: &Materials) -> Result<(), InputError> {
+        self.check_ids()?;
+        check_particles(&self.particles, materials)?;
+        Ok(())
+    }
+
+    /// The shape part of [`Self::validate`]: array lengths, ids, time and shares.
+    pub fn check_ids(&self) -> Result<(), InputError> {
+        let n = check_particle_arrays(&self.particles)?;
+        if self.bridge_share.len() != n {
+            return Err(InputError::Malformed {
+                field: "state.bridge_share".into(),
+                message: format!("{} entries for {n} particles", self.bridge_share.len()),
+            });
+        }
+        for (i, s) in self.bridge_share.iter().enumerate() {
+            check(
+                &format!("state.bridge_share[{i}]"),
+                *s,
+                "[0, inf) m^3",
+                |v| v >= 0.0,
+            )?;
+        }
+        check("state.time", self.time, "[0, inf) s", |t| t >= 0.0)?;
+        let mut last: Option<ContactId> = None;
+        for (id, h) in &self.contacts {
+            let in_range = match *id {
+                ContactId::Pair(i, j) => i < j && (j as usize) < n,
+                ContactId::Wall(i) => (i as usize) < n,
+            };
+            if !in_range {
+                return Err(InputError::Malformed {
+                    field: format!("state.contacts[{id}]"),
+                    message: format!("particle ids must be below {n} (pairs i < j)"),
+                });
+            }
+            if last.is_some_and(|l| l >= *id) {
+                return Err(InputError::Malformed {
+                    field: format!("state.contacts[{id}]"),
+                    message: "contacts must be sorted by id without repeats".into(),
+                });
+            }
+            last = Some(*id);
+            let finite = h.tangential_spring.iter().all(|c| c.is_finite())
+                && h.contact_radius.is_finite()
+                && h.bridge
+                    .is_none_or(|b| b.volume.is_finite() && b.volume >= 0.0);
+            if !finite {
+                return Err(InputError::Malformed {
+                    field: format!("state.contacts[{id}]"),
+                    message: "non-finite spring, contact radius or negative bridge volume".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks decoded or user-built particles: arrays of one length, radii and masses positive
+/// and finite, free liquid non-negative, materials in the table, vectors finite. Returns the
+/// particle count.
+pub fn check_particles(p: &Particles, materials: &Materials) -> Result<usize, InputError> {
+    let n = check_particle_arrays(p)?;
+    for i in 0..n {
+        check(
+            &format!("particles[{i}].radius"),
+            p.radius[i],
+            "(0, inf) m",
+            |v| v > 0.0,
+        )?;
+        check(
+            &format!("particles[{i}].mass"),
+            p.mass[i],
+            "(0, inf) kg",
+            |v| v > 0.0,
+        )?;
+        check(
+            &format!("particles[{i}].liquid"),
+            p.liquid[i],
+            "[0, inf) m^3",
+            |v| v >= 0.0,
+        )?;
+        let m = p.material[i] as usize;
+        if m >= materials.particles.len() {
+            return Err(InputError::out_of_range(
+                format!("particles[{i}].material"),
+                m as f64,
+                format!("[0, {}]", materials.particles.len() - 1),
+            ));
+        }
+        for (name, v) in [
+            ("position", &p.position[i]),
+            ("velocity", &p.velocity[i]),
+            ("angular_velocity", &p.angular_velocity[i]),
+            ("force", &p.force[i]),
+            ("torque", &p.torque[i]),
+        ] {
+            for (k, c) in v.iter().enumerate() {
+                check(&format!("particles[{i}].{name}[{k}]"), *c, "finite", |_| {
+                    true
+                })?;
+            }
+        }
+    }
+    Ok(n)
+}
+
+/// The particle count, once every per-particle array has it.
+fn check_particle_arrays(p: &Particles) -> Result<usize, InputError> {
+    let n = p.radius.len();
+    for (name, len) in [
+        ("position", p.position.len()),
+        ("velocity", p.velocity.len()),
+        ("angular_velocity", p.angular_velocity.len()),
+        ("force", p.force.len()),
+        ("torque", p.torque.len()),
+        ("mass", p.mass.len()),
+        ("material", p.material.len()),
+        ("liquid", p.liquid.len()),
+    ] {
+        if len != n {
+            return Err(InputError::Malformed {
+                field: format!("particles.{name}"),
+                message: format!("{len} entries, but {n} radii: the arrays must agree"),
+            });
+        }
+    }
+    Ok(n)
+}
+
 /// A DEM simulation: particles, materials, wall, contact law, contact and bridge history,
 /// time and time step.
 #[derive(Debug, Clone)]
@@ -262,46 +397,7 @@ impl Simulation {
             },
             ..config
         };
-        let n = particles.len();
-        for i in 0..n {
-            check(
-                &format!("particles[{i}].radius"),
-                particles.radius[i],
-                "(0, inf) m",
-                |v| v > 0.0,
-            )?;
-            check(
-                &format!("particles[{i}].mass"),
-                particles.mass[i],
-                "(0, inf) kg",
-                |v| v > 0.0,
-            )?;
-            check(
-                &format!("particles[{i}].liquid"),
-                particles.liquid[i],
-                "[0, inf) m^3",
-                |v| v >= 0.0,
-            )?;
-            let m = particles.material[i] as usize;
-            if m >= config.materials.particles.len() {
-                return Err(InputError::out_of_range(
-                    format!("particles[{i}].material"),
-                    m as f64,
-                    format!("[0, {}]", config.materials.particles.len() - 1),
-                ));
-            }
-            for (name, v) in [
-                ("position", &particles.position[i]),
-                ("velocity", &particles.velocity[i]),
-                ("angular_velocity", &particles.angular_velocity[i]),
-            ] {
-                for (k, c) in v.iter().enumerate() {
-                    check(&format!("particles[{i}].{name}[{k}]"), *c, "finite", |_| {
-                        true
-                    })?;
-                }
-            }
-        }
+        let n = check_particles(&particles, &config.materials)?;
         let share = config.materials.liquid.bridge_share;
         let bridge_share = particles.liquid.iter().map(|l| share * l).collect();
         let sim = Simulation {
@@ -340,6 +436,7 @@ impl Simulation {
     /// the checkpoint (they were computed with half-step velocities), so a restored run
     /// continues bit for bit like the uninterrupted one.
     pub fn restore(config: SimConfig, state: SimulationState) -> Result<Self, InputError> {
+        state.check_ids()?;
         let mut sim = Simulation::build(config, state.particles)?;
         sim.time = state.time;
         sim.steps = state.steps;

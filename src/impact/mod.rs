@@ -1,5 +1,6 @@
 //! Impact runs: the agglomerate thrown at the wall and run until its analysis settles.
 
+pub mod guard;
 pub mod stopping;
 
 use crate::contact::{ContactHistory, LawKind};

@@ -35,7 +35,8 @@ use std::path::{Path, PathBuf};
 /// Version of [`ImpactCheckpoint`]'s shape. Numbered from 1001, apart from the agglomerate
 /// file's versions ([`crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION`]), so a reader
 /// tells the two apart by the first field ([`saved_kind`]).
-pub const IMPACT_CHECKPOINT_VERSION: u32 = 1003;
+/// 1004: the energy guard's record, a forced time step and the completion marker.
+pub const IMPACT_CHECKPOINT_VERSION: u32 = 1004;
 
 /// Steps per Hertz contact time for the dry default step.
 pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
@@ -122,6 +123,49 @@ pub struct ImpactCheckpoint {
     /// Samples taken so far.
     pub sample_count: u64,
     pub liquid_content: f64,
+    /// Tracked energy at the start ([`crate::impact::guard::tracked_energy`]) [J].
+    pub initial_energy: f64,
+    /// Largest growth of the tracked energy so far, as a fraction of the incident energy.
+    pub max_energy_gain: f64,
+    /// Set when the user's step exceeded the engine's stable estimate and was forced.
+    pub forced_time_step: Option<ForcedTimeStep>,
+    /// The completion marker: set, with the summary as written, in the checkpoint saved
+    /// before summary.json. A resumed finished run rewrites that summary and simulates nothing.
+    pub finished: Option<FinishedRun>,
+}
+
+/// A time step run above the engine's stable estimate on the user's explicit request.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForcedTimeStep {
+    pub time_step: f64,
+    pub stable_estimate: f64,
+}
+
+/// How a finished run ended, kept in its last checkpoint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FinishedRun {
+    pub verdict: Verdict,
+    /// summary.json, byte for byte.
+    pub summary_json: String,
+}
+
+/// A run stopped by a physics guard.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GuardError {
+    #[error(
+        "energy gain at step {step} (t = {time:e} s): the tracked energy (kinetic + contact \
+         elastic/adhesive) is {gain:.4} of the incident kinetic energy above its start, beyond \
+         the tolerance {tolerance}; the time step {time_step:e} s is too large (engine's stable \
+         estimate now {stable_time_step:e} s)"
+    )]
+    EnergyGain {
+        step: u64,
+        time: f64,
+        gain: f64,
+        tolerance: f64,
+        time_step: f64,
+        stable_time_step: f64,
+    },
 }
 
 /// A running impact.
@@ -184,6 +228,7 @@ impl Impact {
         gap: f64,
         integration: ViscousIntegration,
     ) -> Result<Self, InputError> {
+        validate_agglomerate(agg)?;
         check("--velocity", velocity, "(0, 100) m/s", |v| {
             v > 0.0 && v < 100.0
         })?;
@@ -233,6 +278,7 @@ impl Impact {
         };
         let (initial_bonds, _) = bonds_and_wall_contacts(&sim);
         let incident = crate::analysis::kinetic_energy(&sim.particles);
+        let initial_energy = crate::impact::guard::tracked_energy(&sim);
         let ck = ImpactCheckpoint {
             version: IMPACT_CHECKPOINT_VERSION,
             settings,
@@ -245,6 +291,10 @@ impl Impact {
             rows: Vec::new(),
             sample_count: 0,
             liquid_content: agg.liquid_content,
+            initial_energy,
+            max_energy_gain: 0.0,
+            forced_time_step: None,
+            finished: None,
         };
         Ok(Impact {
             analysis: AnalysisSettings::thesis(agg.kind),
@@ -255,15 +305,7 @@ impl Impact {
 
     /// Continues from a checkpoint.
     pub fn resume(ck: ImpactCheckpoint) -> Result<Self, InputError> {
-        if ck.version != IMPACT_CHECKPOINT_VERSION {
-            return Err(InputError::Malformed {
-                field: "checkpoint.version".into(),
-                message: format!(
-                    "impact checkpoint version {}, this capdem reads {}",
-                    ck.version, IMPACT_CHECKPOINT_VERSION
-                ),
-            });
-        }
+        validate_checkpoint(&ck)?;
         let mut sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
         sim.restore_viscous_integration(ck.settings.viscous_integration);
         sim.set_cg_tolerance(ck.settings.cg_tolerance)?;
@@ -272,6 +314,32 @@ impl Impact {
             sim,
             ck,
         })
+    }
+
+    /// Refuses a time step above the engine's stable estimate at the start (2√(m*/k) and
+    /// 2m*/c of the contacts and of an impact at the current speed,
+    /// [`Simulation::stable_time_step_estimate`]) unless `force`; a forced one is recorded.
+    pub fn check_time_step(&mut self, force: bool) -> Result<(), InputError> {
+        let dt = self.sim.time_step();
+        let stable = self.sim.stable_time_step_estimate();
+        if dt <= stable {
+            return Ok(());
+        }
+        if !force {
+            return Err(InputError::out_of_range(
+                "--time-step",
+                dt,
+                format!(
+                    "(0, {stable:e}] s, the engine's stable estimate for this agglomerate at this \
+                     speed (--force-time-step runs it anyway, recorded in summary.json)"
+                ),
+            ));
+        }
+        self.ck.forced_time_step = Some(ForcedTimeStep {
+            time_step: dt,
+            stable_estimate: stable,
+        });
+        Ok(())
     }
 
     pub fn settings(&self) -> &ImpactSettings {
@@ -310,6 +378,30 @@ impl Impact {
         }
     }
 
+    /// Bytes of one dump pair (text and VTK) of the current state, as [`Self::write_dumps`]
+    /// would write them.
+    pub fn dump_bytes(&self, analysis: &Analysis) -> usize {
+        let (bonds, wall) = bonds_and_wall_contacts(&self.sim);
+        let meta = self.meta();
+        let view = DumpView {
+            timestep: self.sim.steps(),
+            time: Some(self.sim.time()),
+            particles: &self.sim.particles,
+            fragment: Some(&analysis.clustering.label),
+            wall_contacts: &wall,
+            bonds: &bonds,
+            initial_bonds: &self.ck.initial_bonds,
+            meta: &meta,
+        };
+        let vtk = crate::io::vtk::format_vtk(
+            &self.sim.particles,
+            Some(&analysis.clustering.label),
+            &wall,
+            "capdem impact",
+        );
+        crate::io::dump::format_dump(&view).len() + vtk.len()
+    }
+
     /// Writes a LAMMPS-style dump and a VTK file of the current state into `dir`.
     pub fn write_dumps(&self, dir: &Path, analysis: &Analysis) -> std::io::Result<()> {
         let (bonds, wall) = bonds_and_wall_contacts(&self.sim);
@@ -333,6 +425,25 @@ impl Impact {
             &wall,
             "capdem impact",
         )
+    }
+
+    /// The energy guard on the current state: records the gain, errors beyond the tolerance.
+    fn check_energy(&mut self) -> Result<(), GuardError> {
+        use crate::impact::guard::{ENERGY_GAIN_TOLERANCE, tracked_energy};
+        let gain =
+            (tracked_energy(&self.sim) - self.ck.initial_energy) / self.ck.incident_kinetic_energy;
+        self.ck.max_energy_gain = self.ck.max_energy_gain.max(gain);
+        if gain > ENERGY_GAIN_TOLERANCE || gain.is_nan() {
+            return Err(GuardError::EnergyGain {
+                step: self.sim.steps(),
+                time: self.sim.time(),
+                gain,
+                tolerance: ENERGY_GAIN_TOLERANCE,
+                time_step: self.sim.time_step(),
+                stable_time_step: self.sim.stable_time_step_estimate(),
+            });
+        }
+        Ok(())
     }
 
     /// Takes one sample (analysis, time-series row) and returns the verdict.
@@ -364,7 +475,12 @@ impl Impact {
         stop_after_samples: Option<u64>,
         mut progress: impl FnMut(&Simulation),
     ) -> Result<Option<ImpactOutcome>, Box<dyn std::error::Error>> {
+        // The runaway speed: what the step resolves, relative to the incident speed (the
+        // engine's fixed 100 m/s refused a valid 99.9 m/s impact).
+        let cap = crate::impact::guard::resolved_speed(&self.sim, self.ck.settings.velocity);
+        self.sim.set_max_speed(cap);
         if self.ck.sample_count == 0 {
+            self.check_energy()?;
             let (_, a, _) = self.sample();
             if let Some(dir) = dir {
                 self.write_dumps(dir, &a)?;
@@ -375,6 +491,7 @@ impl Impact {
                 return Ok(None);
             }
             self.sim.run(self.ck.settings.sample_every)?;
+            self.check_energy()?;
             let (verdict, a, wall) = self.sample();
             progress(&self.sim);
             let k = self.ck.sample_count;
@@ -437,6 +554,214 @@ impl Impact {
     }
 }
 
+/// Why a saved agglomerate or impact checkpoint was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error(transparent)]
+    Checkpoint(#[from] checkpoint::CheckpointError),
+    #[error("{path} is {found}, but {expected} is needed here{hint}")]
+    WrongKind {
+        path: PathBuf,
+        found: String,
+        expected: String,
+        hint: String,
+    },
+    #[error("{path}: {source}")]
+    Invalid { path: PathBuf, source: InputError },
+}
+
+impl LoadError {
+    fn invalid(path: &Path) -> impl FnOnce(InputError) -> LoadError + '_ {
+        move |source| LoadError::Invalid {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// Checks a decoded agglomerate (issue 18: a checksum-valid file with an array one element
+/// short panicked in the engine): version, kind and law agree, liquid content, time step,
+/// materials, and the state ([`SimulationState::validate`]).
+pub fn validate_agglomerate(a: &AgglomerateFile) -> Result<(), InputError> {
+    a.check_version()?;
+    a.materials.validate()?;
+    check("agglomerate.time_step", a.time_step, "(0, inf) s", |t| {
+        t > 0.0
+    })?;
+    check(
+        "agglomerate.liquid_content",
+        a.liquid_content,
+        "[0, 0.1] (0 for dry)",
+        |x| (0.0..=0.1).contains(&x),
+    )?;
+    let wet = a.kind == BondKind::Wet;
+    if wet != a.law.wet() || wet != (a.liquid_content > 0.0) {
+        return Err(InputError::Malformed {
+            field: "agglomerate.kind".into(),
+            message: format!(
+                "kind {} with law {} and liquid content {}: they disagree",
+                a.kind,
+                a.law.name(),
+                a.liquid_content
+            ),
+        });
+    }
+    a.state.validate(&a.materials)
+}
+
+/// Checks a decoded impact checkpoint: the state, and the run loop's settings and records.
+pub fn validate_checkpoint(ck: &ImpactCheckpoint) -> Result<(), InputError> {
+    if ck.version != IMPACT_CHECKPOINT_VERSION {
+        return Err(InputError::Malformed {
+            field: "checkpoint.version".into(),
+            message: format!(
+                "impact checkpoint version {}, this capdem reads {}",
+                ck.version, IMPACT_CHECKPOINT_VERSION
+            ),
+        });
+    }
+    ck.config.materials.validate()?;
+    ck.state.validate(&ck.config.materials)?;
+    let n = ck.state.particles.len();
+    let st = &ck.settings;
+    check(
+        "checkpoint.settings.velocity",
+        st.velocity,
+        "(0, 100) m/s",
+        |v| v > 0.0 && v < 100.0,
+    )?;
+    check(
+        "checkpoint.settings.time_step",
+        st.time_step,
+        "(0, inf) s",
+        |t| t > 0.0 && t == ck.config.time_step,
+    )?;
+    check(
+        "checkpoint.settings.sample_every",
+        st.sample_every as f64,
+        "[1, 1e9] steps",
+        |k| (1.0..=1e9).contains(&k),
+    )?;
+    let rule = &st.stopping;
+    for (name, v) in [
+        ("min_time", rule.min_time),
+        ("window", rule.window),
+        ("ratio_tolerance", rule.ratio_tolerance),
+        ("kinetic_fraction", rule.kinetic_fraction),
+        ("max_time", rule.max_time),
+    ] {
+        check(
+            &format!("checkpoint.settings.stopping.{name}"),
+            v,
+            "[0, inf)",
+            |x| x >= 0.0,
+        )?;
+    }
+    check(
+        "checkpoint.incident_kinetic_energy",
+        ck.incident_kinetic_energy,
+        "(0, inf) J",
+        |e| e > 0.0,
+    )?;
+    for (k, &(i, j)) in ck.initial_bonds.iter().enumerate() {
+        if i >= j || j as usize >= n {
+            return Err(InputError::Malformed {
+                field: format!("checkpoint.initial_bonds[{k}]"),
+                message: format!("({i}, {j}): ids must satisfy i < j < {n}"),
+            });
+        }
+    }
+    if ck.samples.len() as u64 != ck.sample_count || ck.rows.len() != ck.samples.len() {
+        return Err(InputError::Malformed {
+            field: "checkpoint.samples".into(),
+            message: format!(
+                "{} samples, {} rows, sample count {}: they must agree",
+                ck.samples.len(),
+                ck.rows.len(),
+                ck.sample_count
+            ),
+        });
+    }
+    for (k, s) in ck.samples.iter().enumerate() {
+        for (name, v) in [
+            ("time", s.time),
+            ("capture_ratio", s.capture_ratio),
+            ("damage_ratio", s.damage_ratio),
+            ("kinetic_energy", s.kinetic_energy),
+        ] {
+            check(
+                &format!("checkpoint.samples[{k}].{name}"),
+                v,
+                "finite",
+                |_| true,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The head every capdem state file starts with.
+fn file_version(path: &Path) -> Result<u32, LoadError> {
+    #[derive(Deserialize)]
+    struct Head {
+        version: u32,
+    }
+    let head: Head = checkpoint::load(path)?;
+    Ok(head.version)
+}
+
+/// Loads and validates an agglomerate (from `capdem form` or `capdem wet`); an impact
+/// checkpoint is refused by name, not by a decoder message.
+pub fn load_agglomerate(path: &Path) -> Result<AgglomerateFile, LoadError> {
+    if file_version(path)? == IMPACT_CHECKPOINT_VERSION {
+        return Err(LoadError::WrongKind {
+            path: path.into(),
+            found: "an impact checkpoint (from capdem impact)".into(),
+            expected: "an agglomerate (from capdem form or capdem wet)".into(),
+            hint: "; to continue that impact use `capdem impact --resume --output DIR`".into(),
+        });
+    }
+    let a: AgglomerateFile = checkpoint::load(path)?;
+    validate_agglomerate(&a).map_err(LoadError::invalid(path))?;
+    Ok(a)
+}
+
+/// [`load_agglomerate`], refusing an agglomerate of the other kind (a wet one where a dry
+/// one is needed, and the reverse).
+pub fn load_agglomerate_of(path: &Path, kind: BondKind) -> Result<AgglomerateFile, LoadError> {
+    let a = load_agglomerate(path)?;
+    if a.kind != kind {
+        return Err(LoadError::WrongKind {
+            path: path.into(),
+            found: format!(
+                "a {} agglomerate (liquid content {})",
+                a.kind, a.liquid_content
+            ),
+            expected: format!("a {kind} agglomerate"),
+            hint: String::new(),
+        });
+    }
+    Ok(a)
+}
+
+/// Loads and validates an impact checkpoint; an agglomerate is refused by name.
+pub fn load_checkpoint(path: &Path) -> Result<ImpactCheckpoint, LoadError> {
+    let version = file_version(path)?;
+    if version != IMPACT_CHECKPOINT_VERSION
+        && version == crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION
+    {
+        return Err(LoadError::WrongKind {
+            path: path.into(),
+            found: "an agglomerate (from capdem form or capdem wet)".into(),
+            expected: "an impact checkpoint".into(),
+            hint: "; start the impact with `capdem impact FILE --velocity V`".into(),
+        });
+    }
+    let ck: ImpactCheckpoint = checkpoint::load(path)?;
+    validate_checkpoint(&ck).map_err(LoadError::invalid(path))?;
+    Ok(ck)
+}
+
 /// What a capdem checkpoint file holds.
 #[derive(Debug, Clone)]
 pub enum SavedState {
@@ -452,11 +777,9 @@ pub fn saved_kind(path: &Path) -> Result<SavedState, Box<dyn std::error::Error>>
     }
     let head: Head = checkpoint::load(path)?;
     if head.version == IMPACT_CHECKPOINT_VERSION {
-        Ok(SavedState::Impact(Box::new(checkpoint::load(path)?)))
+        Ok(SavedState::Impact(Box::new(load_checkpoint(path)?)))
     } else {
-        let a: AgglomerateFile = checkpoint::load(path)?;
-        a.check_version()?;
-        Ok(SavedState::Agglomerate(Box::new(a)))
+        Ok(SavedState::Agglomerate(Box::new(load_agglomerate(path)?)))
     }
 }
 

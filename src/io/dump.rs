@@ -268,6 +268,22 @@ impl<'a> Lines<'a> {
     fn peek(&self) -> Option<&'a str> {
         self.lines.get(self.next).copied()
     }
+    /// A header's count of one-line entries, bounded by the lines left in the file before
+    /// anything is allocated for them (issue 18: a NUMBER OF ATOMS of 2^64 - 1 or 1e12).
+    fn check_count(&self, header_line: usize, count: usize, what: &str) -> Result<(), DumpError> {
+        let left = self.lines.len() - self.next;
+        if count > left {
+            return Err(err(
+                header_line,
+                format!(
+                    "{what}: the header announces {count} entries, but only {left} lines are left \
+                     in the file (truncated, or a wrong count?)"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Next line, or a clear "file ends" error saying what was expected.
     fn take(&mut self, expected: &str) -> Result<(usize, &'a str), DumpError> {
         match self.lines.get(self.next) {
@@ -352,6 +368,7 @@ fn parse_pairs(
     count: usize,
     title: &str,
 ) -> Result<RawPairs, DumpError> {
+    c.check_count(header_line, count, title)?;
     let mut out = Vec::with_capacity(count);
     for k in 0..count {
         let (ln, l) = c.take(&format!(
@@ -634,6 +651,7 @@ fn parse_atoms(
         fragment: u32,
         wall: bool,
     }
+    c.check_count(header_line, n, "ITEM: ATOMS")?;
     let mut rows = Vec::with_capacity(n);
     for k in 0..n {
         let (ln, l) = c.take(&format!(

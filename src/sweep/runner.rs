@@ -39,9 +39,7 @@ pub fn agglomerate(
 ) -> Result<AgglomerateFile, BoxError> {
     let path = agglomerate_path(dir, key);
     if path.is_file() {
-        let agg: AgglomerateFile = checkpoint::load(&path)?;
-        agg.check_version()?;
-        return Ok(agg);
+        return Ok(crate::impact::run::load_agglomerate(&path)?);
     }
     let clock = std::time::Instant::now();
     let agg = match key.source() {
