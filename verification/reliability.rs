@@ -96,6 +96,11 @@ fn placeholders() -> &'static Vec<(String, String)> {
         let bad_radius = edited("bad_radius.agg", |a| {
             a.state.particles.radius[7] = -1e-5;
         });
+        // The agglomerate fuzz target's first crash (an abort: 1e14 bytes asked by the
+        // characterisation's grid): one particle far from the others.
+        let far = edited("far_particle.agg", |a| {
+            a.state.particles.position[5] = capdem::state::Vec3::new(1.0, 0.0, 0.0);
+        });
         let short_grid = edited_table("short_grid.json", |v| {
             v["grid"]["size_ratio"].as_array_mut().unwrap().pop();
             v["grid"]["ln_volume"].as_array_mut().unwrap().pop();
@@ -115,6 +120,7 @@ fn placeholders() -> &'static Vec<(String, String)> {
             p("short", &short),
             p("bad_bond", &bad_bond),
             p("bad_radius", &bad_radius),
+            p("far", &far),
             p("table_short_grid", &short_grid),
             p("table_huge", &huge),
             p("table_negative", &negative),

@@ -606,7 +606,37 @@ pub fn validate_agglomerate(a: &AgglomerateFile) -> Result<(), InputError> {
             ),
         });
     }
-    a.state.validate(&a.materials)
+    a.state.validate(&a.materials)?;
+    // Where the particles may be: inside twice the insertion sphere about their centre of
+    // mass (formation inserts them in that sphere and pulls them to its centre, thesis
+    // 3.3.3), and that sphere at most what `capdem form`'s insertion grid allows. Bounds the
+    // characterisation's grids (issue 18 fuzzing: a far particle asked for 1e14 bytes).
+    let p = &a.state.particles;
+    let r_max = p.radius.iter().cloned().fold(0.0, f64::max);
+    let limit = 0.5 * crate::agglomerate::formation::MAX_INSERTION_CELLS.cbrt() * 2.0 * r_max;
+    check(
+        "agglomerate.insertion_radius",
+        a.insertion_radius,
+        &format!("(0, {limit:e}] m (the insertion grid's bound)"),
+        |r| r > 0.0 && r <= limit,
+    )?;
+    let mass = p.total_mass();
+    let centre: crate::state::Vec3 = (0..p.len())
+        .map(|i| p.mass[i] * p.position[i])
+        .sum::<crate::state::Vec3>()
+        / mass;
+    for i in 0..p.len() {
+        check(
+            &format!("particles[{i}].position: distance to the centre of mass"),
+            (p.position[i] - centre).norm(),
+            &format!(
+                "[0, {:e}] m (twice the insertion radius)",
+                2.0 * a.insertion_radius
+            ),
+            |d| d <= 2.0 * a.insertion_radius,
+        )?;
+    }
+    Ok(())
 }
 
 /// Checks a decoded impact checkpoint: the state, and the run loop's settings and records.
@@ -701,19 +731,33 @@ pub fn validate_checkpoint(ck: &ImpactCheckpoint) -> Result<(), InputError> {
 }
 
 /// The head every capdem state file starts with.
-fn file_version(path: &Path) -> Result<u32, LoadError> {
+fn file_version(path: &Path, bytes: &[u8]) -> Result<u32, LoadError> {
     #[derive(Deserialize)]
     struct Head {
         version: u32,
     }
-    let head: Head = checkpoint::load(path)?;
+    let head: Head = checkpoint::decode(path, bytes)?;
     Ok(head.version)
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, LoadError> {
+    std::fs::read(path).map_err(|source| {
+        LoadError::Checkpoint(checkpoint::CheckpointError::Io {
+            path: path.into(),
+            source,
+        })
+    })
 }
 
 /// Loads and validates an agglomerate (from `capdem form` or `capdem wet`); an impact
 /// checkpoint is refused by name, not by a decoder message.
 pub fn load_agglomerate(path: &Path) -> Result<AgglomerateFile, LoadError> {
-    if file_version(path)? == IMPACT_CHECKPOINT_VERSION {
+    decode_agglomerate(path, &read(path)?)
+}
+
+/// [`load_agglomerate`] of bytes already read; `path` names them in errors.
+pub fn decode_agglomerate(path: &Path, bytes: &[u8]) -> Result<AgglomerateFile, LoadError> {
+    if file_version(path, bytes)? == IMPACT_CHECKPOINT_VERSION {
         return Err(LoadError::WrongKind {
             path: path.into(),
             found: "an impact checkpoint (from capdem impact)".into(),
@@ -721,7 +765,7 @@ pub fn load_agglomerate(path: &Path) -> Result<AgglomerateFile, LoadError> {
             hint: "; to continue that impact use `capdem impact --resume --output DIR`".into(),
         });
     }
-    let a: AgglomerateFile = checkpoint::load(path)?;
+    let a: AgglomerateFile = checkpoint::decode(path, bytes)?;
     validate_agglomerate(&a).map_err(LoadError::invalid(path))?;
     Ok(a)
 }
@@ -746,10 +790,13 @@ pub fn load_agglomerate_of(path: &Path, kind: BondKind) -> Result<AgglomerateFil
 
 /// Loads and validates an impact checkpoint; an agglomerate is refused by name.
 pub fn load_checkpoint(path: &Path) -> Result<ImpactCheckpoint, LoadError> {
-    let version = file_version(path)?;
-    if version != IMPACT_CHECKPOINT_VERSION
-        && version == crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION
-    {
+    decode_checkpoint(path, &read(path)?)
+}
+
+/// [`load_checkpoint`] of bytes already read; `path` names them in errors.
+pub fn decode_checkpoint(path: &Path, bytes: &[u8]) -> Result<ImpactCheckpoint, LoadError> {
+    let version = file_version(path, bytes)?;
+    if version == crate::agglomerate::formation::AGGLOMERATE_FILE_VERSION {
         return Err(LoadError::WrongKind {
             path: path.into(),
             found: "an agglomerate (from capdem form or capdem wet)".into(),
@@ -757,7 +804,7 @@ pub fn load_checkpoint(path: &Path) -> Result<ImpactCheckpoint, LoadError> {
             hint: "; start the impact with `capdem impact FILE --velocity V`".into(),
         });
     }
-    let ck: ImpactCheckpoint = checkpoint::load(path)?;
+    let ck: ImpactCheckpoint = checkpoint::decode(path, bytes)?;
     validate_checkpoint(&ck).map_err(LoadError::invalid(path))?;
     Ok(ck)
 }

@@ -65,16 +65,21 @@ pub fn save<T: Serialize>(path: &Path, state: &T) -> Result<(), CheckpointError>
                 message: e.to_string(),
             }
         })?;
+    crate::io::atomic::write_atomic(path, &frame(&payload)).map_err(|source| CheckpointError::Io {
+        path: path.into(),
+        source,
+    })
+}
+
+/// The file bytes of a payload: header (magic, version, length, checksum), then the payload.
+pub fn frame(payload: &[u8]) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&fnv1a(&payload).to_le_bytes());
-    bytes.extend_from_slice(&payload);
-    crate::io::atomic::write_atomic(path, &bytes).map_err(|source| CheckpointError::Io {
-        path: path.into(),
-        source,
-    })
+    bytes.extend_from_slice(&fnv1a(payload).to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
 }
 
 /// Reads a checkpoint written by [`save`], refusing foreign, truncated or corrupted files.
@@ -83,6 +88,11 @@ pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, CheckpointError> {
         path: path.into(),
         source,
     })?;
+    decode(path, &bytes)
+}
+
+/// [`load`] of bytes already read; `path` names them in errors.
+pub fn decode<T: DeserializeOwned>(path: &Path, bytes: &[u8]) -> Result<T, CheckpointError> {
     if bytes.len() < 8 || &bytes[..8] != MAGIC {
         return Err(CheckpointError::Foreign { path: path.into() });
     }
