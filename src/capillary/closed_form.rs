@@ -140,7 +140,7 @@ pub fn formation_distance(radius: f64, liquid_content: f64) -> f64 {
 /// half-filling angle at contact, (2V*/π)^{1/4} (eq 44 at H = 0), reaches 90°: the liquid
 /// would wet a whole hemisphere of each sphere, where the toroidal geometry of eqs 42–44 and
 /// the rupture fits (eqs 51–53) no longer describe a bridge.
-pub const PENDULAR_VOLUME_LIMIT: f64 = 9.5631151779;
+pub const PENDULAR_VOLUME_LIMIT: f64 = 9.563115149540044;
 
 /// Checks a closed form's inputs and result: the half-filling angle in (0, π/2) and the
 /// value finite. `law` names the law in the message.
@@ -287,5 +287,30 @@ mod tests {
         let d = formation_distance(r, a);
         let residual = a * r.powi(3) - 3.0 * r * r * d - 3.0 * r * d * d - d.powi(3);
         assert!(residual.abs() < 1e-12 * r.powi(3));
+    }
+
+    #[test]
+    fn checked_forms_refuse_outside_the_pendular_range() {
+        let (r, theta) = (1e-5, 5f64.to_radians());
+        // Inside: the same numbers as the unchecked laws.
+        let (f, a) = rabinovich_checked(r, false, 1e-18, 1e-7, theta, 0.073).unwrap();
+        assert_eq!(f, rabinovich_sphere_sphere(r, 1e-18, 1e-7, theta, 0.073));
+        assert!(a > 0.0 && a < 0.5 * PI);
+        let s = rupture_checked("willett", r, 1e-18, || {
+            willett_rupture_equal(r, 1e-18, theta)
+        });
+        assert_eq!(s.unwrap(), willett_rupture_equal(r, 1e-18, theta));
+        // Outside: an error naming the range, never NaN or an angle of 5e78 rad.
+        let e = rabinovich_checked(r, false, 1e300, 0.0, theta, 0.073).unwrap_err();
+        assert!(e.to_string().contains("half-filling angle"), "{e}");
+        let e = rupture_checked("willett", r, 1e300, || {
+            willett_rupture_unequal(r, 1e300, theta, 0.5)
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("(0, 9.563115149540044]"), "{e}");
+        assert!(rabinovich_checked(r, true, 1e-18, f64::NAN, theta, 0.073).is_err());
+        // The limit is where the contact filling angle reaches 90°.
+        let v = PENDULAR_VOLUME_LIMIT * r.powi(3);
+        assert!((filling_angle_sphere_sphere(r, v, 0.0) - 0.5 * PI).abs() < 1e-9);
     }
 }

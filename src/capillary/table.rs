@@ -575,6 +575,30 @@ mod tests {
     }
 
     #[test]
+    fn shipped_table_validates_and_edits_are_refused() {
+        let t = CapillaryTable::builtin();
+        t.validate().unwrap();
+        let mut bad = t.clone();
+        bad.force_ratio[5] = -0.3;
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("force_ratio[5]: -0.3"), "{e}");
+        let mut bad = t.clone();
+        bad.rupture_ratio.pop();
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("539 entries")
+        );
+        let mut bad = t.clone();
+        bad.grid.separation_fraction[3] = bad.grid.separation_fraction[2];
+        assert!(bad.validate().is_err());
+        let mut bad = t.clone();
+        bad.grid.size_ratio.clear();
+        assert!(bad.validate().unwrap_err().to_string().contains("no nodes"));
+    }
+
+    #[test]
     fn unit_pair_has_unit_capillary_radius() {
         for &k in &[0.0, 0.1, 0.5, 1.0] {
             let (r1, r2) = unit_pair(k);

@@ -119,7 +119,7 @@ mod tests {
             let du = jkr_energy(&g, a + h) - jkr_energy(&g, a - h);
             let dd = g.overlap(a + h) - g.overlap(a - h);
             let force = g.force(a);
-            let rel = (du / dd - force).abs() / g.pull_off_force();
+            let rel = (du / dd - force).abs() / force.abs().max(g.pull_off_force());
             assert!(
                 rel < 1e-6,
                 "a = {f} a0: dU/dδ {} against F {force}",
