@@ -268,20 +268,11 @@ impl<'a> Lines<'a> {
     fn peek(&self) -> Option<&'a str> {
         self.lines.get(self.next).copied()
     }
-    /// A header's count of one-line entries, bounded by the lines left in the file before
-    /// anything is allocated for them (issue 18: a NUMBER OF ATOMS of 2^64 - 1 or 1e12).
-    fn check_count(&self, header_line: usize, count: usize, what: &str) -> Result<(), DumpError> {
-        let left = self.lines.len() - self.next;
-        if count > left {
-            return Err(err(
-                header_line,
-                format!(
-                    "{what}: the header announces {count} entries, but only {left} lines are left \
-                     in the file (truncated, or a wrong count?)"
-                ),
-            ));
-        }
-        Ok(())
+    /// Room to reserve for a header's count of one-line entries: never more than the lines
+    /// left in the file (issue 18: a NUMBER OF ATOMS of 2^64 - 1 or 1e12 aborted on
+    /// allocation). A count beyond them ends in the "file ends early" error of [`Self::take`].
+    fn capacity_for(&self, count: usize) -> usize {
+        count.min(self.lines.len() - self.next)
     }
 
     /// Next line, or a clear "file ends" error saying what was expected.
@@ -368,8 +359,7 @@ fn parse_pairs(
     count: usize,
     title: &str,
 ) -> Result<RawPairs, DumpError> {
-    c.check_count(header_line, count, title)?;
-    let mut out = Vec::with_capacity(count);
+    let mut out = Vec::with_capacity(c.capacity_for(count));
     for k in 0..count {
         let (ln, l) = c.take(&format!(
             "{title} entry {} of {count} (header on line {header_line})",
@@ -651,8 +641,7 @@ fn parse_atoms(
         fragment: u32,
         wall: bool,
     }
-    c.check_count(header_line, n, "ITEM: ATOMS")?;
-    let mut rows = Vec::with_capacity(n);
+    let mut rows = Vec::with_capacity(c.capacity_for(n));
     for k in 0..n {
         let (ln, l) = c.take(&format!(
             "atom {} of {n} (ITEM: ATOMS on line {header_line})",
