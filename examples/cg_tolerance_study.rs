@@ -12,7 +12,6 @@ use capdem::engine::viscous::CG_TOLERANCE;
 use capdem::impact::run::Impact;
 use capdem::impact::stopping::Sample;
 use capdem::io::atomic::write_atomic;
-use capdem::io::checkpoint;
 use std::path::Path;
 use std::time::Instant;
 
@@ -31,7 +30,7 @@ fn run(agg: &capdem::agglomerate::formation::AgglomerateFile, v: f64, k: u64, to
         v,
         None,
         None,
-        capdem::sweep::runner::IMPACT_GAP,
+        1e-6,
         ViscousIntegration::ImplicitGlobalIterative,
     )
     .unwrap();

@@ -10,7 +10,6 @@ use capdem::contact::LawKind;
 use capdem::engine::ViscousIntegration;
 use capdem::impact::run::Impact;
 use capdem::io::atomic::write_atomic;
-use capdem::io::checkpoint;
 use std::path::Path;
 use std::time::Instant;
 
@@ -39,7 +38,7 @@ fn main() {
             velocity,
             None,
             None,
-            capdem::sweep::runner::IMPACT_GAP,
+            1e-6,
             ViscousIntegration::Explicit,
         )
         .unwrap();

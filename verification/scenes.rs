@@ -81,7 +81,13 @@ fn the_thesis_scene_file_gives_the_same_bits_at_every_stage() {
     let wet_plain = wet(plain, &WetSettings::new(0.001), |_, _| {}).unwrap();
     let mut scene = file.clone();
     scene.wetting.liquid_content = Some(0.001);
-    let wet_with = wet_scene(plain, &scene, |_, _| {}).unwrap();
+    let wet_with = wet_scene(
+        plain,
+        &scene,
+        capdem::agglomerate::wet::WET_MAX_STEPS,
+        |_, _| {},
+    )
+    .unwrap();
     assert!(
         bits(&wet_with.state) == bits(&wet_plain.state),
         "wetting state"

@@ -371,10 +371,19 @@ impl AgglomerateFile {
     /// law's preset conventions and a scene holding its materials and formation settings: what
     /// it was made with).
     pub fn load(path: &std::path::Path) -> Result<Self, CheckpointError> {
-        let head: Head = checkpoint::load(path)?;
+        let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
+            path: path.into(),
+            source,
+        })?;
+        Self::decode(path, &bytes)
+    }
+
+    /// [`Self::load`] of bytes already read; `path` names them in errors.
+    pub fn decode(path: &std::path::Path, bytes: &[u8]) -> Result<Self, CheckpointError> {
+        let head: Head = checkpoint::decode(path, bytes)?;
         match head.version {
             1 => {
-                let v1: AgglomerateFileV1 = checkpoint::load(path)?;
+                let v1: AgglomerateFileV1 = checkpoint::decode(path, bytes)?;
                 let mut scene = Scene::with_materials(&v1.materials);
                 scene.set_formation(&v1.formation);
                 match v1.kind {
@@ -399,7 +408,7 @@ impl AgglomerateFile {
                     scene: scene.to_toml(),
                 })
             }
-            AGGLOMERATE_FILE_VERSION => checkpoint::load(path),
+            AGGLOMERATE_FILE_VERSION => checkpoint::decode(path, bytes),
             found => Err(CheckpointError::Decode {
                 path: path.into(),
                 message: format!(
@@ -431,6 +440,10 @@ impl AgglomerateFile {
     }
 }
 
+/// Most cells of the insertion grid (24 bytes each: 0.24 GB). 4000 Table 3:3 particles at the
+/// default packing 0.3 need about 11³ = 1.3e3 (cells of the largest diameter).
+pub const MAX_INSERTION_CELLS: f64 = 1e7;
+
 /// Seeded random sequential insertion of spheres of `radii` into a sphere of radius
 /// `container` about the origin, none overlapping, in decreasing radius order. Returns the
 /// centres (in the order of `radii`). Fails after `max_attempts` tries for one particle.
@@ -442,7 +455,20 @@ pub fn insert_in_sphere(
 ) -> Result<Vec<Vec3>, InputError> {
     let r_max = radii.iter().cloned().fold(0.0, f64::max);
     let cell = 2.0 * r_max;
-    let dim = ((2.0 * container / cell).ceil() as usize).max(1);
+    // The cell grid is bounded before it is allocated (issue 18: a packing of 1e-300 asked
+    // for more cells than memory holds).
+    let cells_per_axis = (2.0 * container / cell).ceil().max(1.0);
+    if !(cells_per_axis.powi(3) <= MAX_INSERTION_CELLS) {
+        return Err(InputError::out_of_range(
+            "insertion grid cells",
+            cells_per_axis.powi(3),
+            format!(
+                "[1, {MAX_INSERTION_CELLS:e}] (container radius {container:e} m over cells of \
+                 {cell:e} m): raise --insertion-packing"
+            ),
+        ));
+    }
+    let dim = cells_per_axis as usize;
     let index = |x: &Vec3| -> [usize; 3] {
         let mut c = [0; 3];
         for k in 0..3 {

@@ -38,7 +38,13 @@ pub struct WetSettings {
     pub viscosity: Option<f64>,
     /// Time integration of the viscous damping while wetting (default explicit).
     pub viscous_integration: ViscousIntegration,
+    /// Bound on the projected steps, max_time / dt (refused above).
+    pub max_steps: f64,
 }
+
+/// Default [`WetSettings::max_steps`]. Basis: the committed wettings project at most 7.5e6
+/// steps (cap 5 ms at dt 0.67 ns, paper/sweep); 1e8 leaves a factor 13.
+pub const WET_MAX_STEPS: f64 = 1e8;
 
 impl WetSettings {
     pub fn new(liquid_content: f64) -> Self {
@@ -49,6 +55,7 @@ impl WetSettings {
             max_time: 5e-3,
             viscosity: None,
             viscous_integration: ViscousIntegration::Explicit,
+            max_steps: WET_MAX_STEPS,
         }
     }
 }
@@ -123,20 +130,40 @@ pub fn wet(
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
     let mut scene = dry.scene()?;
     settings.apply_to(&mut scene);
-    wet_scene(dry, &scene, progress)
+    wet_scene(dry, &scene, settings.max_steps, progress)
 }
 
 /// Wets `dry`'s geometry as `scene` says (materials, wet law and conventions, `[wetting]`) and
-/// runs it to rest. The wet file carries `scene`.
+/// runs it to rest, refusing first a run projected above `max_steps` steps. The wet file
+/// carries `scene`.
 pub fn wet_scene(
     dry: &AgglomerateFile,
     scene: &Scene,
+    max_steps: f64,
     progress: impl FnMut(f64, f64),
 ) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
     let scene = &scene.with_geometry_of(&dry.scene()?);
     scene.validate()?;
     let mut sim = wet_simulation_of(dry, scene)?;
     let w = &scene.wetting;
+    check("--max-time", w.max_time, "(0, inf) s", |t| t > 0.0)?;
+    check("--max-steps", max_steps, "(0, inf)", |x| x > 0.0)?;
+    // Bounded before the run (issue 18: --viscosity 1e300 gave a step of 1.4e-310 s).
+    let steps = w.max_time / sim.time_step();
+    if !(steps <= max_steps) {
+        return Err(InputError::Malformed {
+            field: "projected steps".into(),
+            message: format!(
+                "the time cap {:e} s at dt {:e} s projects {steps:.3e} steps, above the bound {:e} \
+                 (raise it with --max-steps, shorten --max-time, or check --viscosity and \
+                 --time-step)",
+                w.max_time,
+                sim.time_step(),
+                max_steps
+            ),
+        }
+        .into());
+    }
     let report: StageReport = run_to_rest(
         &mut sim,
         "wetting",

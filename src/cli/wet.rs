@@ -46,6 +46,9 @@ pub struct Args {
     /// Characterisation JSON (default: OUTPUT with `.json` appended).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Refuse a wetting whose projected step count (--max-time / step) exceeds this.
+    #[arg(long, default_value_t = crate::agglomerate::wet::WET_MAX_STEPS)]
+    pub max_steps: f64,
 }
 
 impl Args {
@@ -78,15 +81,14 @@ impl Args {
 }
 
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
-    let dry = AgglomerateFile::load(&args.dry)?;
-    dry.check_version()?;
+    let dry: AgglomerateFile = crate::impact::run::load_agglomerate_of(&args.dry, BondKind::Dry)?;
     let mut scene = match &args.scene {
         Some(path) => crate::scene::read(path)?,
         None => crate::impact::run::scene_of(&dry)?,
     };
     let overrides = args.override_scene(&mut scene);
     let bar = crate::cli::form::spinner();
-    let file = wet_scene(&dry, &scene, |t, v| {
+    let file = wet_scene(&dry, &scene, args.max_steps, |t, v| {
         bar.set_message(format!(
             "wetting: t = {:.2} µs, max speed {v:.3e} m/s",
             t * 1e6
