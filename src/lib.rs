@@ -15,6 +15,7 @@ pub mod impact;
 pub mod io;
 pub mod material;
 pub mod neighbors;
+pub mod reference;
 pub mod scene;
 pub mod state;
 pub mod sweep;

@@ -1,6 +1,7 @@
 //! Command-line interface. Each subcommand lives in its own file with its `Args` and `run`.
 
 pub mod analyse;
+pub mod crosscheck;
 pub mod dt_study;
 pub mod form;
 pub mod impact;
@@ -50,6 +51,8 @@ pub enum Command {
     Export(export::Args),
     /// Scene files: the thesis's (`scene thesis`), the field reference, a file checked.
     Scene(scene::Args),
+    /// Runs the same scenes in capdem and in an independent code (LAMMPS) and compares.
+    Crosscheck(crosscheck::Args),
 }
 
 /// Runs the parsed command; errors are printed by `main`.
@@ -67,5 +70,6 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         Command::Impact(args) => impact::run(args),
         Command::Export(args) => export::run(args),
         Command::Scene(args) => scene::run(args),
+        Command::Crosscheck(args) => crosscheck::run(args),
     }
 }

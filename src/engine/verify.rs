@@ -363,7 +363,7 @@ fn duration_and_energy(rows: &mut Vec<Row>) {
 }
 
 /// Sets the surface gap of body 0 and 1 (or the wall) to −overlap, bodies at rest.
-fn place(sim: &mut Simulation, overlap: f64) {
+pub fn place(sim: &mut Simulation, overlap: f64) {
     let p = &mut sim.particles;
     if let Some(w) = sim.config.wall {
         p.position[0] = w.point + w.normal * (p.radius[0] - overlap);
@@ -376,7 +376,7 @@ fn place(sim: &mut Simulation, overlap: f64) {
 }
 
 /// Normal force on body 0 from body 1 / the wall, positive repulsive [N].
-fn normal_force(sim: &Simulation) -> f64 {
+pub fn normal_force(sim: &Simulation) -> f64 {
     match sim.wall() {
         Some(w) => sim.particles.force[0].dot(&w.normal),
         None => -sim.particles.force[0].x,

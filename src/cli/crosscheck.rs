@@ -1,0 +1,88 @@
+//! `capdem crosscheck lammps two-body|impact`: the same scenes in capdem and in LAMMPS
+//! (issue 15; LAMMPS loaded at run time, see `scripts/ensure-lammps.sh`).
+
+use crate::reference::two_body;
+use clap::{Args as ClapArgs, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, ClapArgs)]
+pub struct Args {
+    #[command(subcommand)]
+    pub reference: Reference,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Reference {
+    /// LAMMPS's GRANULAR package (pair_style granular, fix wall/gran granular).
+    Lammps(LammpsArgs),
+}
+
+#[derive(Debug, ClapArgs)]
+pub struct LammpsArgs {
+    #[command(subcommand)]
+    pub check: LammpsCheck,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum LammpsCheck {
+    /// Two particles and particle–wall: restitution, JKR loop, pull-off, sticking, Mindlin,
+    /// rolling; capdem against LAMMPS with tolerance and basis.
+    TwoBody {
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Also write the table (Markdown) and the JSON into this directory.
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// One dry impact in both codes: same initial state, step and end time; both summaries.
+    Impact(ImpactArgs),
+}
+
+#[derive(Debug, ClapArgs)]
+pub struct ImpactArgs {
+    /// Dry agglomerate file (`capdem form`).
+    pub agglomerate: PathBuf,
+    /// Impact speed [m/s].
+    #[arg(long, allow_hyphen_values = true)]
+    pub velocity: f64,
+    /// Output directory (both summaries, the LAMMPS input, the final states).
+    #[arg(long)]
+    pub output: PathBuf,
+    /// Radius classes for LAMMPS's per-type damping calibration, [1, 64].
+    #[arg(long, default_value_t = 8)]
+    pub radius_classes: usize,
+    /// End time [s] (default: the time at which capdem's stopping rule ends its run).
+    #[arg(long, allow_hyphen_values = true)]
+    pub end_time: Option<f64>,
+}
+
+pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+    let Reference::Lammps(l) = args.reference;
+    match l.check {
+        LammpsCheck::TwoBody { json, output } => {
+            let report = two_body::run()?;
+            let text = serde_json::to_string_pretty(&report)?;
+            let table = two_body::render_markdown(&report);
+            if let Some(dir) = output {
+                crate::io::atomic::write_atomic(&dir.join("two_body.json"), text.as_bytes())?;
+                crate::io::atomic::write_atomic(&dir.join("two_body.md"), table.as_bytes())?;
+            }
+            if json {
+                println!("{text}");
+            } else {
+                print!("{table}");
+            }
+            let failed = report.rows.iter().filter(|r| !r.passed()).count();
+            if failed > 0 {
+                return Err(format!(
+                    "{failed} of {} rows outside their tolerance",
+                    report.rows.len()
+                )
+                .into());
+            }
+            Ok(())
+        }
+        LammpsCheck::Impact(a) => crate::reference::impact::run_cli(a),
+    }
+}
