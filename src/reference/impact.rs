@@ -41,7 +41,26 @@ pub struct CodeRun {
     /// Wall time of the run on one thread [s]: LAMMPS's `run` command; capdem's run loop,
     /// which includes its analysis every 0.5 µs (the stopping rule's samples).
     pub wall_time_s: f64,
+    /// CPU time of the process over the same run [s] (user + system, /proc/self/stat; on a
+    /// shared machine the fair comparison of the two codes). None where /proc is missing.
+    pub cpu_time_s: Option<f64>,
     pub steps: u64,
+}
+
+/// User + system CPU time of this process [s], from /proc/self/stat (fields 14 and 15, in
+/// clock ticks of 1/100 s: Linux's USER_HZ, fixed for user space).
+pub fn process_cpu_time() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
+fn cpu_since(start: Option<f64>) -> Option<f64> {
+    Some(process_cpu_time()? - start?)
 }
 
 /// Both codes' results side by side (`comparison.json`).
@@ -149,7 +168,16 @@ fn run_lammps(
     initial: &Particles,
     classes: usize,
     steps: u64,
-) -> Result<(Particles, Vec<(u32, u32)>, Vec<u32>, f64, i32), LammpsError> {
+) -> Result<
+    (
+        Particles,
+        Vec<(u32, u32)>,
+        Vec<u32>,
+        (f64, Option<f64>),
+        i32,
+    ),
+    LammpsError,
+> {
     let mut lmp = Lammps::open()?;
     let version = lmp.version();
     let script = std::fs::read_to_string(dir.join("in.lmp"))
@@ -161,8 +189,10 @@ fn run_lammps(
     lmp.command(&format!("shell cd {}", here.display()))?;
     setup?;
     let clock = Instant::now();
+    let cpu = process_cpu_time();
     lmp.command(&format!("run {steps}"))?;
     let elapsed = clock.elapsed().as_secs_f64();
+    let cpu = cpu_since(cpu);
     let n = initial.len();
     if lmp.natoms() != n {
         return Err(LammpsError::Data(format!(
@@ -219,7 +249,7 @@ fn run_lammps(
         }
     }
     let wall = (0..n as u32).filter(|&i| held[i as usize]).collect();
-    Ok((p, bonds, wall, elapsed, version))
+    Ok((p, bonds, wall, (elapsed, cpu), version))
 }
 
 /// The side-by-side table (Markdown).
@@ -238,7 +268,8 @@ pub fn render(c: &Comparison) -> String {
         c.radius_classes
     );
     s.push_str("| quantity | capdem | LAMMPS |\n| --- | --- | --- |\n");
-    let rows: [(&str, String, String); 11] = [
+    let cpu = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{v:.1}"));
+    let rows: [(&str, String, String); 12] = [
         (
             "fragmented particles",
             a.fragmented_particles.to_string(),
@@ -290,6 +321,11 @@ pub fn render(c: &Comparison) -> String {
             format!("{:.1}", c.capdem.wall_time_s),
             format!("{:.1}", c.lammps.wall_time_s),
         ),
+        (
+            "CPU time [s]",
+            cpu(c.capdem.cpu_time_s),
+            cpu(c.lammps.cpu_time_s),
+        ),
     ];
     for (name, x, y) in rows {
         let _ = writeln!(s, "| {name} | {x} | {y} |");
@@ -327,6 +363,7 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
     let dt = impact.settings().time_step;
     // capdem: the impact run to its stopping rule (or to --end-time), one thread.
     let clock = Instant::now();
+    let cpu = process_cpu_time();
     let capdem_summary = pool.install(|| -> Result<Summary, String> {
         match a.end_time {
             None => {
@@ -344,6 +381,7 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
         }
     })?;
     let capdem_wall = clock.elapsed().as_secs_f64();
+    let capdem_cpu = cpu_since(cpu);
     let steps = impact.sim.steps();
     let end_time = impact.sim.time();
     eprintln!(
@@ -365,7 +403,7 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
         &dir.join("lammps/in.lmp"),
         input_script(&map, dt, 0.2 * rmin).as_bytes(),
     )?;
-    let (lp, lbonds, lwall, lammps_wall, version) =
+    let (lp, lbonds, lwall, (lammps_wall, lammps_cpu), version) =
         run_lammps(&dir.join("lammps"), &initial, classes.count(), steps)?;
     eprintln!("LAMMPS: {steps} steps, {lammps_wall:.1} s wall");
     let settings = AnalysisSettings::thesis(agg.kind);
@@ -418,12 +456,14 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
             code: format!("capdem {}", env!("CARGO_PKG_VERSION")),
             summary: capdem_summary,
             wall_time_s: capdem_wall,
+            cpu_time_s: capdem_cpu,
             steps,
         },
         lammps: CodeRun {
             code: format!("LAMMPS {version} (PyPI wheel, GRANULAR)"),
             summary: lammps_summary,
             wall_time_s: lammps_wall,
+            cpu_time_s: lammps_cpu,
             steps,
         },
     };
