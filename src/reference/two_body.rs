@@ -677,6 +677,48 @@ fn rolling(rows: &mut Vec<CrossRow>) -> Result<Vec<(f64, f64)>, LammpsError> {
     Ok(rise)
 }
 
+/// JKR collisions with Table 3:1 restitution damping: capdem's γ on S_n = 2E*a against
+/// LAMMPS's viscoelastic damping matched at a = a0 only ([`super::mapping::viscoelastic_eta0`]).
+/// No closed form predicts the difference: measured only, for reading the impact cross-check.
+fn jkr_damped(rows: &mut Vec<CrossRow>) -> Result<(), LammpsError> {
+    let m = Materials::table_3_1();
+    let law = LawKind::JkrFrictionless;
+    for wall in [false, true] {
+        let p = pair_material(&m, wall);
+        let (r, ms) = reduced(wall);
+        let range = lammps_break_separation(&p, r) * 1.01;
+        for v in [0.5, 1.5, 3.0] {
+            let n = 400.0;
+            let dt = hertz_contact_time(ms, p.e_star, r, v) / n;
+            let max = (30.0 * n) as u64;
+            let (ec, sc) = capdem_collide(law, &m, wall, v, dt, max);
+            let (el, sl) = lammps_collide(law, &m, wall, v, dt, n as u64, max, range)?;
+            row(
+                rows,
+                format!(
+                    "jkr {} rebound ratio, e = {} damping, v = {v} m/s{}",
+                    kind(wall),
+                    p.restitution,
+                    match (sc, sl) {
+                        (true, true) => "",
+                        (false, false) => " (sticks in both)",
+                        (false, true) => " (sticks in capdem)",
+                        (true, false) => " (sticks in LAMMPS)",
+                    }
+                ),
+                "",
+                ec,
+                el,
+                f64::NAN,
+                f64::NAN,
+                Convention::Differs,
+                "measured only: damping γ ∝ √a (capdem) vs η₀ a m* matched at a0 (LAMMPS), and LAMMPS's shorter necking",
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Hertz static force on the wall: the wall-modulus mapping alone.
 fn hertz_static(rows: &mut Vec<CrossRow>) -> Result<(), LammpsError> {
     for wall in [false, true] {
@@ -710,6 +752,8 @@ pub struct TwoBodyReport {
     pub lammps_version: i32,
     pub lammps_library: String,
     pub rows: Vec<CrossRow>,
+    /// Approximate mappings without a predicted difference: both values, no tolerance.
+    pub measured_only: Vec<CrossRow>,
 }
 
 /// Runs every two-body cross-check.
@@ -724,10 +768,13 @@ pub fn run() -> Result<TwoBodyReport, LammpsError> {
     sticking(&mut rows)?;
     tangential(&mut rows)?;
     rolling(&mut rows)?;
+    let mut measured_only = Vec::new();
+    jkr_damped(&mut measured_only)?;
     Ok(TwoBodyReport {
         lammps_version: version,
         lammps_library: path,
         rows,
+        measured_only,
     })
 }
 
@@ -751,6 +798,18 @@ pub fn render_markdown(report: &TwoBodyReport) -> String {
             r.tolerance,
             r.convention,
             if r.passed() { "ok" } else { "FAIL" },
+            r.basis
+        );
+    }
+    out.push_str("\nApproximate mapping, measured only (no closed form for the difference):\n\n| check | capdem | LAMMPS | LAMMPS/capdem | basis |\n| --- | --- | --- | --- | --- |\n");
+    for r in &report.measured_only {
+        let _ = writeln!(
+            out,
+            "| {} | {:.6} | {:.6} | {:.4} | {} |",
+            r.check,
+            r.capdem,
+            r.lammps,
+            r.lammps / r.capdem,
             r.basis
         );
     }
