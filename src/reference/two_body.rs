@@ -778,6 +778,11 @@ pub fn run() -> Result<TwoBodyReport, LammpsError> {
     })
 }
 
+/// A Markdown table cell: `|` escaped.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
 /// The table as Markdown.
 pub fn render_markdown(report: &TwoBodyReport) -> String {
     let mut out = format!(
@@ -788,7 +793,7 @@ pub fn render_markdown(report: &TwoBodyReport) -> String {
         let _ = writeln!(
             out,
             "| {} | {:.9e} {} | {:.9e} | {:.9} | {:.6} | {:.2e} | {:.1e} | {:?} | {} | {} |",
-            r.check,
+            cell(&r.check),
             r.capdem,
             r.unit,
             r.lammps,
@@ -798,7 +803,7 @@ pub fn render_markdown(report: &TwoBodyReport) -> String {
             r.tolerance,
             r.convention,
             if r.passed() { "ok" } else { "FAIL" },
-            r.basis
+            cell(&r.basis)
         );
     }
     out.push_str("\nApproximate mapping, measured only (no closed form for the difference):\n\n| check | capdem | LAMMPS | LAMMPS/capdem | basis |\n| --- | --- | --- | --- | --- |\n");
@@ -806,7 +811,7 @@ pub fn render_markdown(report: &TwoBodyReport) -> String {
         let _ = writeln!(
             out,
             "| {} | {:.6} | {:.6} | {:.4} | {} |",
-            r.check,
+            cell(&r.check),
             r.capdem,
             r.lammps,
             r.lammps / r.capdem,
