@@ -7,10 +7,19 @@
 use capdem::cli::crosscheck::ImpactArgs;
 use capdem::reference::two_body::{self, Convention};
 use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
 
-fn report() -> two_body::TwoBodyReport {
-    two_body::run().unwrap_or_else(|e| {
-        panic!("the LAMMPS reference is needed (run scripts/ensure-lammps.sh): {e}")
+/// One LAMMPS at a time in this process (the cross-check runs LAMMPS on one thread), and the
+/// two-body table computed once for both tests that read it.
+static LAMMPS: Mutex<()> = Mutex::new(());
+
+fn report() -> &'static two_body::TwoBodyReport {
+    static REPORT: OnceLock<two_body::TwoBodyReport> = OnceLock::new();
+    REPORT.get_or_init(|| {
+        let _one = LAMMPS.lock().unwrap_or_else(|e| e.into_inner());
+        two_body::run().unwrap_or_else(|e| {
+            panic!("the LAMMPS reference is needed (run scripts/ensure-lammps.sh): {e}")
+        })
     })
 }
 
@@ -89,6 +98,7 @@ fn differing_conventions_differ_as_predicted() {
 /// at a0 only, and few contacts have been loaded yet).
 #[test]
 fn impact_start_agrees() {
+    let _one = LAMMPS.lock().unwrap_or_else(|e| e.into_inner());
     let dir = std::env::temp_dir().join(format!("capdem-lammps-impact-{}", std::process::id()));
     let agg = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("paper/sweep/end_to_end_seed1/agglomerates/dry_seed1.agg");
