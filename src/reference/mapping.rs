@@ -19,10 +19,13 @@
 //! | rolling | constant torque μ_r R* F_lim from any ω ≠ 0 (tangential.rs) | SDS spring k_roll, slider at μ_roll F_crit, torque R* F_roll | limit exact (μ_roll = μ_r); the approach differs: a spring of k_roll = 2.25 μ_r² k_n(a0) (Ai et al. 2011) |
 //! | twisting | not resisted (dry_jkr) | `twisting` not given: none | exact |
 //!
-//! A "LAMMPS-matched" preset of capdem (the scene issue's JKR break-point option set to the
-//! force minimum, and viscoelastic damping) would make every row exact; the functions below
-//! are where such a preset reads LAMMPS's conventions from.
+//! [`LAMMPS_MATCHED`] is the "LAMMPS-matched" choice of capdem's conventions
+//! (`contact::conventions`: break at maximum tension, limits on the elastic force + 2F_c). The
+//! laws do not read those conventions yet, so the cross-check runs the thesis's and the break
+//! rows carry the difference the equations predict; once they do, a `dry_jkr` run with this
+//! preset differs from LAMMPS only in the damping (and the rolling spring's approach).
 
+use crate::contact::conventions::{Conventions, FrictionLimit, JkrBreak};
 use crate::contact::{JkrGeometry, LawKind};
 use crate::material::{Materials, PairMaterial, PairTable, reduced_mass, reduced_radius};
 use std::f64::consts::PI;
@@ -31,6 +34,15 @@ use std::fmt::Write as _;
 /// LAMMPS's JKR break separation over capdem's |δ_c|: (3/16)^{1/3} / ((3/4)·4^{1/3}) with γ = W/2,
 /// i.e. the separation of the JKR force minimum a = a0/2^{2/3} over that of a = a0/6^{2/3}.
 pub const LAMMPS_BREAK_RATIO: f64 = 0.480_749_856_769_136_2;
+
+/// capdem's conventions as LAMMPS's granular `jkr` has them: break at the force minimum, Coulomb
+/// and rolling limits on |F_elastic + 2F_c|; dashpot, spring and rolling torque act in tension
+/// (LAMMPS computes them for every touching pair, necking included), as in the thesis.
+pub const LAMMPS_MATCHED: Conventions = Conventions {
+    friction_limit: FrictionLimit::ElasticPlusPullOff,
+    jkr_break: JkrBreak::MaxTension,
+    ..Conventions::THESIS
+};
 
 /// LAMMPS's JKR `cohesion` (surface energy γ) for capdem's work of adhesion W: γ = W/2.
 pub fn jkr_cohesion(work_of_adhesion: f64) -> f64 {
