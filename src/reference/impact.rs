@@ -24,7 +24,6 @@ use crate::cli::crosscheck::ImpactArgs;
 use crate::error::{InputError, check};
 use crate::impact::run::Impact;
 use crate::io::atomic::write_atomic;
-use crate::io::checkpoint;
 use crate::io::dump::{DumpView, write_dump};
 use crate::material::PairTable;
 use crate::state::{Particles, Vec3};
@@ -74,6 +73,8 @@ pub struct Comparison {
     pub end_time_from: String,
     pub particles: usize,
     pub radius_classes: usize,
+    /// The conventions capdem's law ran with (the agglomerate's; see mapping.rs for LAMMPS's).
+    pub capdem_conventions: crate::contact::Conventions,
     pub lammps_version: i32,
     pub initial_bonds: usize,
     /// capdem initial bonds with δ < 0 (not formed in LAMMPS's first step).
@@ -345,7 +346,7 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
         "[1, 64]",
         |k| (1.0..=64.0).contains(&k),
     )?;
-    let agg: AgglomerateFile = checkpoint::load(&a.agglomerate)?;
+    let agg = AgglomerateFile::load(&a.agglomerate)?;
     agg.check_version()?;
     super::mapping::supported(agg.law).map_err(|message| InputError::Malformed {
         field: format!("{} law", a.agglomerate.display()),
@@ -448,6 +449,7 @@ pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
         .to_string(),
         particles: initial.len(),
         radius_classes: classes.count(),
+        capdem_conventions: agg.conventions,
         lammps_version: version,
         initial_bonds: initial_bonds.len(),
         initial_bonds_in_tension: tension,
