@@ -60,12 +60,7 @@ pub const TABLE_4_1_VELOCITIES: [f64; 7] = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 5.2];
 pub fn characterise(p: &Particles, bonds: &[(u32, u32)], model: &BondModel) -> Characterisation {
     let n = p.len();
     let mass = p.total_mass();
-    let centre: Vec3 = (0..n).map(|i| p.mass[i] * p.position[i]).sum::<Vec3>() / mass;
-    let rg2 = (0..n)
-        .map(|i| p.mass[i] * ((p.position[i] - centre).norm_squared() + 0.6 * p.radius[i].powi(2)))
-        .sum::<f64>()
-        / mass;
-    let rg = rg2.sqrt();
+    let (centre, rg) = gyration(p);
     let r_eq = (5.0f64 / 3.0).sqrt() * rg;
     let solid: f64 = p.radius.iter().map(|r| 4.0 / 3.0 * PI * r.powi(3)).sum();
     let porosity_gyration = 1.0 - solid / (4.0 / 3.0 * PI * r_eq.powi(3));
@@ -103,6 +98,24 @@ pub fn characterise(p: &Particles, bonds: &[(u32, u32)], model: &BondModel) -> C
             .map(|&v| (v, 0.5 * mass * v * v / bond_energy))
             .collect(),
     }
+}
+
+/// Centre of mass and radius of gyration (the spheres' own (3/5)r² included) [m].
+fn gyration(p: &Particles) -> (Vec3, f64) {
+    let n = p.len();
+    let mass = p.total_mass();
+    let centre: Vec3 = (0..n).map(|i| p.mass[i] * p.position[i]).sum::<Vec3>() / mass;
+    let rg2 = (0..n)
+        .map(|i| p.mass[i] * ((p.position[i] - centre).norm_squared() + 0.6 * p.radius[i].powi(2)))
+        .sum::<f64>()
+        / mass;
+    (centre, rg2.sqrt())
+}
+
+/// Equivalent radius √(5/3) R_g [m], as [`characterise`] gives it, without the rest (the
+/// core porosity's grid among it).
+pub fn equivalent_radius(p: &Particles) -> f64 {
+    (5.0f64 / 3.0).sqrt() * gyration(p).1
 }
 
 /// Void fraction of the ball (`centre`, `radius`), sampled on a cubic grid of `spacing`.

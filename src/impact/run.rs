@@ -349,9 +349,7 @@ impl Impact {
         };
         sim.set_time_step(dt)?;
         let analysis = AnalysisSettings::for_materials(agg.kind, &config.materials);
-        let radius =
-            crate::agglomerate::characterise::characterise(&sim.particles, &[], &analysis.model)
-                .equivalent_radius_m;
+        let radius = crate::agglomerate::characterise::equivalent_radius(&sim.particles);
         let mut stopping = stopping.unwrap_or_else(|| s.stopping.rule(radius, gap, velocity));
         if let Some(t) = s.max_time {
             stopping.max_time = check("--max-time", t, "(0, inf) s", |x| x > 0.0)?;
