@@ -486,9 +486,9 @@ impl Impact {
         }
     }
 
-    /// Bytes of one dump pair (text and VTK) of the current state, as [`Self::write_dumps`]
-    /// would write them.
-    pub fn dump_bytes(&self, analysis: &Analysis) -> usize {
+    /// Calls `f` with the dump view of the current state and its wall contacts (what both
+    /// [`Self::dump_bytes`] and [`Self::write_dumps`] format).
+    fn with_dump_view<R>(&self, analysis: &Analysis, f: impl FnOnce(&DumpView, &[u32]) -> R) -> R {
         let (bonds, wall) = bonds_and_wall_contacts(&self.sim);
         let meta = self.meta();
         let view = DumpView {
@@ -501,38 +501,36 @@ impl Impact {
             initial_bonds: &self.ck.initial_bonds,
             meta: &meta,
         };
-        let vtk = crate::io::vtk::format_vtk(
-            &self.sim.particles,
-            Some(&analysis.clustering.label),
-            &wall,
-            "capdem impact",
-        );
-        crate::io::dump::format_dump(&view).len() + vtk.len()
+        f(&view, &wall)
+    }
+
+    /// Bytes of one dump pair (text and VTK) of the current state, as [`Self::write_dumps`]
+    /// would write them.
+    pub fn dump_bytes(&self, analysis: &Analysis) -> usize {
+        self.with_dump_view(analysis, |view, wall| {
+            let vtk = crate::io::vtk::format_vtk(
+                &self.sim.particles,
+                Some(&analysis.clustering.label),
+                wall,
+                "capdem impact",
+            );
+            crate::io::dump::format_dump(view).len() + vtk.len()
+        })
     }
 
     /// Writes a LAMMPS-style dump and a VTK file of the current state into `dir`.
     pub fn write_dumps(&self, dir: &Path, analysis: &Analysis) -> std::io::Result<()> {
-        let (bonds, wall) = bonds_and_wall_contacts(&self.sim);
-        let meta = self.meta();
-        let view = DumpView {
-            timestep: self.sim.steps(),
-            time: Some(self.sim.time()),
-            particles: &self.sim.particles,
-            fragment: Some(&analysis.clustering.label),
-            wall_contacts: &wall,
-            bonds: &bonds,
-            initial_bonds: &self.ck.initial_bonds,
-            meta: &meta,
-        };
-        let name = format!("dump.{:010}", self.sim.steps());
-        write_dump(&dir.join(format!("{name}.txt")), &view)?;
-        write_vtk(
-            &dir.join(format!("{name}.vtk")),
-            &self.sim.particles,
-            Some(&analysis.clustering.label),
-            &wall,
-            "capdem impact",
-        )
+        self.with_dump_view(analysis, |view, wall| {
+            let name = format!("dump.{:010}", self.sim.steps());
+            write_dump(&dir.join(format!("{name}.txt")), view)?;
+            write_vtk(
+                &dir.join(format!("{name}.vtk")),
+                &self.sim.particles,
+                Some(&analysis.clustering.label),
+                wall,
+                "capdem impact",
+            )
+        })
     }
 
     /// The energy guard on the current state: records the gain, errors beyond the tolerance.
