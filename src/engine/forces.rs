@@ -1,0 +1,738 @@
+//! The force pass: bridge life cycle, pair and wall forces, and their accumulation in a
+//! fixed order (the same bits whatever the thread count).
+
+use super::stability::{contact_dt, stability_damping};
+use super::*;
+use crate::contact::PairForce;
+use crate::material::Liquid;
+
+impl Simulation {
+    /// Computes forces and torques at the current state. With `advance_history` the
+    /// tangential springs advance by v_t·dt (as in a step); without, they are only read.
+    /// Bridges form and rupture either way.
+    pub fn evaluate_forces(&mut self, advance_history: bool) {
+        if self.range_stale
+            || self
+                .neighbors
+                .needs_rebuild(&self.particles.position, self.neighbors.range)
+        {
+            self.rebuild_neighbors();
+            self.range_stale = false;
+        }
+        struct Pass<'a> {
+            sim: &'a mut Simulation,
+            dt: f64,
+        }
+        impl LawVisitor for Pass<'_> {
+            type Output = ();
+            fn visit<L: PairLaw>(self, law: &L) {
+                self.sim.accumulate(law, self.dt);
+            }
+        }
+        let dt = if advance_history {
+            self.config.time_step
+        } else {
+            0.0
+        };
+        let conventions = self.config.conventions;
+        dispatch(self.config.law, &conventions, Pass { sim: self, dt });
+    }
+
+    /// The pair loop, monomorphised once per law of [`LawKind`]. Three passes:
+    /// 1. bridge life cycle, applied in (i, j) order then wall contacts in particle order
+    ///    (liquid moves between bodies here, so the order is fixed); in parallel, the
+    ///    contacts with an event are found first, from their gap;
+    /// 2. pair forces, each pair touching only its own history (in parallel above
+    ///    [`PARALLEL_MIN_PAIRS`] candidate pairs and more than one thread);
+    /// 3. accumulation into the particles in (i, j) order, then the wall contacts (in
+    ///    parallel, each particle gathers its own pairs in that order: [`Incidence`]).
+    ///
+    /// The result is the same bit for bit whatever the thread count.
+    fn accumulate<L: PairLaw>(&mut self, law: &L, dt: f64) {
+        use rayon::prelude::*;
+        // One thread: the sequential path (the same bits, see the determinism note above).
+        let parallel = self.parallel();
+        self.parallel_passes += u64::from(parallel);
+        let Simulation {
+            particles,
+            table,
+            config,
+            neighbors,
+            pair_history,
+            pair_results,
+            pair_sums,
+            incidence,
+            bridge_events,
+            wall_history,
+            bridge_share,
+            external,
+            contact_stable_dt,
+            viscous_integration,
+            implicit,
+            wall_results,
+            viscous_count,
+            viscous_load,
+            dampers,
+            previous_force,
+            cg_tolerance,
+            ..
+        } = self;
+        let integration = *viscous_integration;
+        let step_dt = config.time_step;
+        let n = particles.len();
+        let Particles {
+            position,
+            velocity,
+            angular_velocity,
+            force,
+            torque,
+            radius,
+            mass,
+            material,
+            liquid,
+        } = particles;
+        let liquid_params = config.materials.liquid;
+        let bodies = Bodies {
+            position,
+            velocity,
+            angular_velocity,
+            radius,
+            mass,
+            material,
+            table,
+            liquid: &liquid_params,
+        };
+        let wall = config.wall;
+
+        // 1. Bridge life cycle. In parallel, the pairs with an event (formation, rupture)
+        //    are found first; `update_bridge` is a no-op on the others.
+        if L::WET {
+            bridge_events.clear();
+            if parallel {
+                bridge_events.par_extend(
+                    neighbors
+                        .pairs
+                        .par_iter()
+                        .zip(pair_history.par_iter())
+                        .enumerate()
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter(|&(_, (&(i, j), history))| {
+                            law.bridge_pending(bodies.gap(i as usize, j as usize), history)
+                        })
+                        .map(|(k, _)| k as u32),
+                );
+            }
+            let mut update_pair = |k: usize| {
+                let (i, j) = neighbors.pairs[k];
+                let (i, j) = (i as usize, j as usize);
+                let history = &mut pair_history[k];
+                // Most pairs have no event: skip building their kinematics.
+                if !law.bridge_pending(bodies.gap(i, j), history) {
+                    return;
+                }
+                if let Some(c) = bodies.pair(i, j, history.bridge.is_none(), dt) {
+                    let mut account = LiquidAccount {
+                        free: liquid,
+                        share: bridge_share,
+                        i,
+                        j: Some(j),
+                    };
+                    law.update_bridge(
+                        &c.kin,
+                        bodies.material_of(i, Some(j)),
+                        history,
+                        &mut account,
+                    );
+                }
+            };
+            if parallel {
+                bridge_events.iter().for_each(|&k| update_pair(k as usize));
+            } else {
+                (0..neighbors.pairs.len()).for_each(update_pair);
+            }
+            if let Some(w) = &wall {
+                if parallel {
+                    bridge_events.clear();
+                    bridge_events.par_extend(
+                        wall_history
+                            .par_iter()
+                            .enumerate()
+                            .with_min_len(PARALLEL_CHUNK)
+                            .filter(|&(i, history)| {
+                                bodies
+                                    .wall(i, w, history.bridge.is_none(), dt)
+                                    .is_some_and(|c| law.bridge_pending(c.kin.gap(), history))
+                            })
+                            .map(|(i, _)| i as u32),
+                    );
+                }
+                let mut update_wall = |i: usize| {
+                    let history = &mut wall_history[i];
+                    if let Some(c) = bodies.wall(i, w, history.bridge.is_none(), dt) {
+                        let mut account = LiquidAccount {
+                            free: liquid,
+                            share: bridge_share,
+                            i,
+                            j: None,
+                        };
+                        law.update_bridge(
+                            &c.kin,
+                            bodies.material_of(i, None),
+                            history,
+                            &mut account,
+                        );
+                    }
+                };
+                if parallel {
+                    bridge_events.iter().for_each(|&i| update_wall(i as usize));
+                } else {
+                    (0..n).for_each(update_wall);
+                }
+            }
+        }
+
+        if integration == ViscousIntegration::ImplicitGlobalIterative {
+            previous_force.clear();
+            previous_force.extend_from_slice(force);
+        }
+        // Forces start from the external force.
+        for i in 0..n {
+            force[i] = Vec3::zeros();
+            torque[i] = Vec3::zeros();
+        }
+        match external {
+            ExternalForce::None => {}
+            ExternalForce::Constant(f) => {
+                for i in 0..n.min(f.len()) {
+                    force[i] += f[i];
+                }
+            }
+            ExternalForce::TowardPoint { centre, magnitude } => {
+                for i in 0..n.min(magnitude.len()) {
+                    let d = *centre - position[i];
+                    let len = d.norm();
+                    if len > 0.0 {
+                        force[i] += magnitude[i] * d / len;
+                    }
+                }
+            }
+        }
+        let result_of = |c: ContactGeometry, force: PairForce| PairResult {
+            force,
+            lever_i: c.lever_i,
+            lever_j: c.lever_j,
+            normal: c.kin.normal,
+            reduced_mass: c.kin.reduced_mass,
+            normal_velocity: c.kin.normal_velocity(),
+            tangential_velocity: c.kin.tangential_velocity(),
+        };
+        // Wall contacts, each touching only its own history (kept in particle order;
+        // accumulated after the pairs).
+        wall_results.clear();
+        if let Some(w) = &wall {
+            let contact = |(i, history): (usize, &mut ContactHistory)| {
+                let (c, f) = bodies.wall_force(law, i, w, history, dt)?;
+                Some((i as u32, result_of(c, f)))
+            };
+            if parallel {
+                wall_results.par_extend(
+                    wall_history
+                        .par_iter_mut()
+                        .enumerate()
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter_map(contact),
+                );
+            } else {
+                wall_results.extend(wall_history.iter_mut().enumerate().filter_map(contact));
+            }
+        }
+        let exponential = integration == ViscousIntegration::ExponentialPerContact;
+        let implicit_on = integration.is_implicit();
+        // 2. Pair forces, each pair touching only its own history.
+        let compute = |i: usize, j: usize, history: &mut ContactHistory| -> Option<PairResult> {
+            bodies
+                .pair_force(law, i, j, history, dt)
+                .map(|(c, f)| result_of(c, f))
+        };
+        let fill = |((&(i, j), history), out): (
+            (&(u32, u32), &mut ContactHistory),
+            &mut Option<PairResult>,
+        )| {
+            *out = compute(i as usize, j as usize, history);
+        };
+        // 3. Accumulation, always in the fixed order: each particle's pairs in (i, j) order,
+        //    then its wall contact.
+        dampers.clear();
+        let mut min_dt = f64::INFINITY;
+        let stable_dt = |pf: &PairForce, reduced_mass: f64| {
+            contact_dt(
+                pf.stiffness,
+                stability_damping(pf, integration),
+                reduced_mass,
+            )
+        };
+        // In parallel (without the per-contact exponential update, which needs every
+        // particle's load first): the pair forces into the buffer, then each particle gathers
+        // its pairs in pair order (the sums of the sequential pass, the same bits).
+        let gathered = parallel && !exponential;
+        if gathered {
+            incidence.update(n, neighbors);
+            // Each pair's force, built in place (moving whole results costs a memmove
+            // each) with the sequential pass's own expressions (torques as in `apply`).
+            pair_sums.clear();
+            pair_sums.resize(neighbors.pairs.len(), None);
+            min_dt = neighbors
+                .pairs
+                .par_iter()
+                .zip(pair_history.par_iter_mut())
+                .zip(pair_sums.par_iter_mut())
+                .with_min_len(PARALLEL_CHUNK)
+                .filter_map(|((&(i, j), history), out)| {
+                    let (i, j) = (i as usize, j as usize);
+                    let (c, pf) = bodies.pair_force(law, i, j, history, dt)?;
+                    let lever = c.kin.normal.cross(&pf.tangential);
+                    *out = Some(PairSum {
+                        force: pf.force,
+                        torque_i: c.lever_i * lever + pf.rolling_torque,
+                        torque_j: c.lever_j * lever - pf.rolling_torque,
+                        viscous_normal: pf.viscous_normal,
+                        normal: c.kin.normal,
+                    });
+                    Some(stable_dt(&pf, c.kin.reduced_mass))
+                })
+                .reduce(|| f64::INFINITY, f64::min);
+            let sums = &*pair_sums;
+            if implicit_on {
+                dampers.par_extend(
+                    neighbors
+                        .pairs
+                        .par_iter()
+                        .zip(sums.par_iter())
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter_map(|(&(i, j), s)| {
+                            s.filter(|s| s.viscous_normal > 0.0).map(|s| Damper {
+                                i,
+                                j: Some(j),
+                                c: s.viscous_normal,
+                                normal: s.normal,
+                            })
+                        }),
+                );
+            }
+            force
+                .par_iter_mut()
+                .zip(torque.par_iter_mut())
+                .enumerate()
+                .with_min_len(PARALLEL_CHUNK / 8)
+                .for_each(|(p, (f, t))| {
+                    for &e in incidence.of(p) {
+                        let Some(s) = &sums[(e >> 1) as usize] else {
+                            continue;
+                        };
+                        if e & 1 == 0 {
+                            *f += s.force;
+                            *t += s.torque_i;
+                        } else {
+                            *f -= s.force;
+                            *t += s.torque_j;
+                        }
+                    }
+                });
+        }
+        // One contact (j = None: the wall) at a time.
+        let mut apply =
+            |i: usize, j: Option<usize>, r: &mut PairResult, counts: &[u32], loads: &[f64]| {
+                if r.force.viscous_normal > 0.0 {
+                    if exponential {
+                        // Normal: exact decay on m*, scaled down where a particle's lubricated
+                        // contacts together would overshoot (Gershgorin load > 1).
+                        let mut load = loads[i];
+                        let mut m_lim = r.reduced_mass.min(mass[i] / counts[i] as f64);
+                        if let Some(j) = j {
+                            load = load.max(loads[j]);
+                            m_lim = m_lim.min(mass[j] / counts[j] as f64);
+                        }
+                        let c_n =
+                            exponential_damping(r.force.viscous_normal, r.reduced_mass, step_dt)
+                                / load.max(1.0);
+                        exponential_viscous(r, c_n, 2.0 / 7.0 * m_lim, step_dt);
+                    } else if implicit_on {
+                        dampers.push(Damper {
+                            i: i as u32,
+                            j: j.map(|j| j as u32),
+                            c: r.force.viscous_normal,
+                            normal: r.normal,
+                        });
+                    }
+                }
+                let pf = &r.force;
+                let lever = r.normal.cross(&pf.tangential);
+                force[i] += pf.force;
+                torque[i] += r.lever_i * lever + pf.rolling_torque;
+                if let Some(j) = j {
+                    force[j] -= pf.force;
+                    torque[j] += r.lever_j * lever - pf.rolling_torque;
+                }
+                min_dt = min_dt.min(stable_dt(pf, r.reduced_mass));
+            };
+        if gathered {
+            // Done above.
+        } else if !parallel && !exponential {
+            // Sequential: accumulate each pair as soon as it is computed (same order, same
+            // bits as the buffered path, without the buffer's memory traffic).
+            // (Built in place, field by field: moving whole results costs a memmove each.)
+            for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
+                let (i, j) = (i as usize, j as usize);
+                let Some((c, force)) = bodies.pair_force(law, i, j, history, dt) else {
+                    continue;
+                };
+                let mut r = PairResult {
+                    force,
+                    lever_i: c.lever_i,
+                    lever_j: c.lever_j,
+                    normal: c.kin.normal,
+                    reduced_mass: c.kin.reduced_mass,
+                    normal_velocity: 0.0,
+                    tangential_velocity: Vec3::zeros(),
+                };
+                apply(i, Some(j), &mut r, viscous_count, viscous_load);
+            }
+        } else {
+            pair_results.clear();
+            pair_results.resize(neighbors.pairs.len(), None);
+            if parallel {
+                neighbors
+                    .pairs
+                    .par_iter()
+                    .zip(pair_history.par_iter_mut())
+                    .zip(pair_results.par_iter_mut())
+                    .for_each(fill);
+            } else {
+                neighbors
+                    .pairs
+                    .iter()
+                    .zip(pair_history.iter_mut())
+                    .zip(pair_results.iter_mut())
+                    .for_each(fill);
+            }
+            // Lubricated contacts per particle z_i, and the Gershgorin load of the effective
+            // dampers on each particle, ℓ_i = Σ (c_eff dt/2)(1/m_i + 1/√(m_i m_j)) (wall:
+            // 1/m_i twice); the velocity update of the damper network cannot overshoot
+            // while every ℓ_i ≤ 1 (eigenvalues of M⁻¹C_eff dt ≤ 2).
+            if exponential {
+                viscous_count.clear();
+                viscous_count.resize(n, 0);
+                viscous_load.clear();
+                viscous_load.resize(n, 0.0);
+                for (&(i, j), result) in neighbors.pairs.iter().zip(pair_results.iter()) {
+                    if let Some(r) = result.filter(|r| r.force.viscous_normal > 0.0) {
+                        let (i, j) = (i as usize, j as usize);
+                        viscous_count[i] += 1;
+                        viscous_count[j] += 1;
+                        let half = 0.5
+                            * step_dt
+                            * exponential_damping(r.force.viscous_normal, r.reduced_mass, step_dt);
+                        let cross = 1.0 / (mass[i] * mass[j]).sqrt();
+                        viscous_load[i] += half * (1.0 / mass[i] + cross);
+                        viscous_load[j] += half * (1.0 / mass[j] + cross);
+                    }
+                }
+                for (i, r) in wall_results.iter() {
+                    if r.force.viscous_normal > 0.0 {
+                        let i = *i as usize;
+                        viscous_count[i] += 1;
+                        viscous_load[i] += step_dt
+                            * exponential_damping(r.force.viscous_normal, r.reduced_mass, step_dt)
+                            / mass[i];
+                    }
+                }
+            }
+            for (&(i, j), result) in neighbors.pairs.iter().zip(pair_results.iter_mut()) {
+                if let Some(r) = result {
+                    apply(i as usize, Some(j as usize), r, viscous_count, viscous_load);
+                }
+            }
+        }
+        for (i, r) in wall_results.iter_mut() {
+            apply(*i as usize, None, r, viscous_count, viscous_load);
+        }
+        if implicit_on && !dampers.is_empty() {
+            // A failed factorisation (not SPD: cannot happen for m > 0, c ≥ 0) leaves the
+            // explicit forces, which the blow-up check then reports.
+            if integration == ViscousIntegration::ImplicitGlobalIterative {
+                implicit.apply_iterative(
+                    force,
+                    mass,
+                    dampers,
+                    step_dt,
+                    previous_force,
+                    *cg_tolerance,
+                );
+            } else {
+                implicit.apply(force, mass, dampers, step_dt);
+            }
+        }
+        *contact_stable_dt = min_dt;
+    }
+
+    /// Whether the passes run on the rayon pool (results do not depend on it).
+    pub(super) fn parallel(&self) -> bool {
+        self.neighbors.pairs.len() >= self.parallel_min_pairs && rayon::current_num_threads() > 1
+    }
+}
+
+/// Candidate-pair count above which the force pass runs on the rayon thread pool.
+pub const PARALLEL_MIN_PAIRS: usize = 4096;
+
+/// What the force pass hands to the accumulation pass for one pair.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PairResult {
+    force: PairForce,
+    lever_i: f64,
+    lever_j: f64,
+    normal: Vec3,
+    reduced_mass: f64,
+    /// Normal and tangential relative velocity (for the viscous integration) [m/s].
+    normal_velocity: f64,
+    tangential_velocity: Vec3,
+}
+
+/// What the parallel accumulation gathers of one pair: its force on i, the torques on i and
+/// j, and its lubrication damper (c = 0: none).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PairSum {
+    force: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+    viscous_normal: f64,
+    normal: Vec3,
+}
+
+/// Items per rayon task in the parallel passes (enough work to amortise a task).
+pub(super) const PARALLEL_CHUNK: usize = 512;
+
+/// Kinematics of one contact and the lever arms from each centre to the contact point.
+struct ContactGeometry {
+    kin: Kinematics,
+    lever_i: f64,
+    lever_j: f64,
+}
+
+/// Each particle's pairs in pair-list order: entry 2k for pair k seen from its first body,
+/// 2k + 1 from its second. Summing a particle's pair results in this order adds them in the
+/// order the sequential pass does, so the parallel accumulation gives the same bits.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Incidence {
+    /// Particle p's entries are `entries[start[p]..start[p + 1]]`.
+    start: Vec<u32>,
+    entries: Vec<u32>,
+    /// The neighbour list build it was made from ([`NeighborList::builds`]).
+    built_from: Option<u64>,
+}
+
+impl Incidence {
+    /// Rebuilds it if the neighbour list changed since (only the parallel path needs it).
+    fn update(&mut self, n: usize, neighbors: &NeighborList) {
+        if self.built_from != Some(neighbors.builds) {
+            self.build(n, &neighbors.pairs);
+            self.built_from = Some(neighbors.builds);
+        }
+    }
+
+    fn build(&mut self, n: usize, pairs: &[(u32, u32)]) {
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for &(i, j) in pairs {
+            self.start[i as usize + 1] += 1;
+            self.start[j as usize + 1] += 1;
+        }
+        for p in 0..n {
+            self.start[p + 1] += self.start[p];
+        }
+        let mut next = self.start[..n].to_vec();
+        self.entries.clear();
+        self.entries.resize(2 * pairs.len(), 0);
+        for (k, &(i, j)) in pairs.iter().enumerate() {
+            for (body, side) in [(i as usize, 0), (j as usize, 1)] {
+                self.entries[next[body] as usize] = 2 * k as u32 + side;
+                next[body] += 1;
+            }
+        }
+    }
+
+    fn of(&self, p: usize) -> &[u32] {
+        &self.entries[self.start[p] as usize..self.start[p + 1] as usize]
+    }
+}
+
+/// Read-only particle arrays and pair materials for building contacts and their forces.
+struct Bodies<'a> {
+    position: &'a [Vec3],
+    velocity: &'a [Vec3],
+    angular_velocity: &'a [Vec3],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    material: &'a [u16],
+    table: &'a PairTable,
+    liquid: &'a Liquid,
+}
+
+impl Bodies<'_> {
+    /// The material of the pair (i, j), or of i and the wall (`j = None`).
+    #[inline]
+    fn material_of(&self, i: usize, j: Option<usize>) -> &PairMaterial {
+        match j {
+            Some(j) => self
+                .table
+                .particle_particle(self.material[i], self.material[j]),
+            None => self.table.particle_wall(self.material[i]),
+        }
+    }
+
+    /// The contact of pair (i, j) and its force under `law` (`None` while idle and apart):
+    /// the one place a pair force is built, for every path of the force pass.
+    #[inline(always)]
+    fn pair_force<L: PairLaw>(
+        &self,
+        law: &L,
+        i: usize,
+        j: usize,
+        history: &mut ContactHistory,
+        dt: f64,
+    ) -> Option<(ContactGeometry, PairForce)> {
+        let c = self.pair(i, j, history.is_idle(), dt)?;
+        let f = law.pair(&c.kin, self.material_of(i, Some(j)), self.liquid, history);
+        Some((c, f))
+    }
+
+    /// The wall contact of particle i and its force under `law` (`None` while idle and apart).
+    #[inline(always)]
+    fn wall_force<L: PairLaw>(
+        &self,
+        law: &L,
+        i: usize,
+        wall: &Wall,
+        history: &mut ContactHistory,
+        dt: f64,
+    ) -> Option<(ContactGeometry, PairForce)> {
+        let c = self.wall(i, wall, history.is_idle(), dt)?;
+        let f = law.pair(&c.kin, self.material_of(i, None), self.liquid, history);
+        Some((c, f))
+    }
+
+    /// Surface gap of particles i and j [m], with the arithmetic of [`Self::pair`] (the same
+    /// bits as its `kin.gap()`).
+    #[inline]
+    fn gap(&self, i: usize, j: usize) -> f64 {
+        let d = self.position[j] - self.position[i];
+        let touch = self.radius[i] + self.radius[j];
+        -(touch - d.norm())
+    }
+
+    /// Contact of particles i and j; `None` when `idle` and the surfaces are apart. Lever arms
+    /// r − δ/2 put the contact point mid-overlap, so a rigid rotation gives v_rel = 0.
+    #[inline]
+    fn pair(&self, i: usize, j: usize, idle: bool, dt: f64) -> Option<ContactGeometry> {
+        let d = self.position[j] - self.position[i];
+        let touch = self.radius[i] + self.radius[j];
+        // Cheap reject of idle pairs clearly apart (margin covers the rounding of √).
+        if idle && d.norm_squared() > touch * touch * (1.0 + 1e-12) {
+            return None;
+        }
+        let dist = d.norm();
+        let overlap = touch - dist;
+        if idle && overlap < 0.0 {
+            return None;
+        }
+        let normal = d / dist;
+        let lever_i = self.radius[i] - 0.5 * overlap;
+        let lever_j = self.radius[j] - 0.5 * overlap;
+        let w = self.angular_velocity;
+        Some(ContactGeometry {
+            kin: Kinematics {
+                normal,
+                overlap,
+                relative_velocity: self.velocity[i] - self.velocity[j]
+                    + (lever_i * w[i] + lever_j * w[j]).cross(&normal),
+                relative_angular_velocity: w[i] - w[j],
+                reduced_radius: reduced_radius(self.radius[i], Some(self.radius[j])),
+                reduced_mass: reduced_mass(self.mass[i], Some(self.mass[j])),
+                radius_i: self.radius[i],
+                radius_j: Some(self.radius[j]),
+                dt,
+            },
+            lever_i,
+            lever_j,
+        })
+    }
+
+    /// Contact of particle i with the wall; `None` when `idle` and apart.
+    #[inline]
+    fn wall(&self, i: usize, wall: &Wall, idle: bool, dt: f64) -> Option<ContactGeometry> {
+        let overlap = self.radius[i] - wall.distance(&self.position[i]);
+        if idle && overlap < 0.0 {
+            return None;
+        }
+        let normal = -wall.normal;
+        let lever_i = self.radius[i] - overlap;
+        Some(ContactGeometry {
+            kin: Kinematics {
+                normal,
+                overlap,
+                relative_velocity: self.velocity[i]
+                    + (lever_i * self.angular_velocity[i]).cross(&normal),
+                relative_angular_velocity: self.angular_velocity[i],
+                reduced_radius: self.radius[i],
+                reduced_mass: self.mass[i],
+                radius_i: self.radius[i],
+                radius_j: None,
+                dt,
+            },
+            lever_i,
+            lever_j: 0.0,
+        })
+    }
+}
+
+/// Replaces the explicit viscous force −c v (normal and tangential) of one contact by the
+/// impulse-limited −c_eff v of [`ViscousIntegration::ExponentialPerContact`]: `c_n` the
+/// effective normal coefficient, the tangential one exact decay on the mass `m_t`.
+fn exponential_viscous(r: &mut PairResult, c_n: f64, m_t: f64, dt: f64) {
+    let pf = &mut r.force;
+    let c_t = exponential_damping(pf.viscous_tangential, m_t, dt);
+    // The explicit force on i was −c v_n n − c_t v_t.
+    let dn = (pf.viscous_normal - c_n) * r.normal_velocity * r.normal;
+    let dt_force = (pf.viscous_tangential - c_t) * r.tangential_velocity;
+    pf.force += dn + dt_force;
+    pf.tangential += dt_force;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::tests::cloud;
+
+    /// The bridge pass skips pairs by `Bodies::gap`; it must be the kinematics' gap bit for
+    /// bit, or an event could be missed or delayed.
+    #[test]
+    fn gap_is_the_pair_kinematics_gap() {
+        let sim = cloud(LawKind::WetHertzBridge);
+        let p = &sim.particles;
+        let bodies = Bodies {
+            position: &p.position,
+            velocity: &p.velocity,
+            angular_velocity: &p.angular_velocity,
+            radius: &p.radius,
+            mass: &p.mass,
+            material: &p.material,
+            table: &sim.table,
+            liquid: &sim.config.materials.liquid,
+        };
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let c = bodies.pair(i, j, false, 1e-10).unwrap();
+                assert_eq!(bodies.gap(i, j).to_bits(), c.kin.gap().to_bits(), "{i} {j}");
+            }
+        }
+    }
+}
