@@ -21,3 +21,4 @@ pub mod state;
 pub mod sweep;
 pub mod timestep;
 pub mod units;
+pub mod verify;

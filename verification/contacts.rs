@@ -1,8 +1,8 @@
-//! The contact-law verification kit (`capdem::engine::verify`), asserted row by row.
+//! The contact-law verification kit (`capdem::verify`), asserted row by row.
 //! The same rows are what `capdem verify contacts` prints; each carries its tolerance and
 //! the basis of that tolerance. A failing test prints the table rows that failed.
 
-use capdem::engine::verify::{self, Row};
+use capdem::verify::{self, Row};
 use std::sync::OnceLock;
 
 fn table() -> &'static [Row] {

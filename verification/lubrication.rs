@@ -3,7 +3,7 @@
 //! ≥ 10× that limit and converging to the explicit solution as dt → 0.
 
 use capdem::contact::LawKind;
-use capdem::engine::verify::pair;
+use capdem::engine::scenes::pair;
 use capdem::engine::{Simulation, ViscousIntegration};
 use capdem::material::{Liquid, Materials};
 use std::f64::consts::PI;

@@ -8,10 +8,10 @@
 
 use crate::capillary::table::CapillaryTable;
 use crate::cli::sweep::{Preset, preset_plan, run_all, write_collected};
-use crate::engine::verify;
 use crate::golden::tables::{all_tables, readme};
 use crate::io::atomic::write_atomic;
 use crate::sweep;
+use crate::verify;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;

@@ -1,6 +1,6 @@
 //! `capdem verify contacts`: runs the contact-law verification kit and prints its table.
 
-use crate::engine::verify;
+use crate::verify;
 
 /// Which verification kit to run.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]

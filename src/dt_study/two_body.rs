@@ -38,7 +38,7 @@
 //!   c ∝ 1/H is small enough to be stable, and the run ends bounded but wrong.
 
 use crate::contact::LawKind;
-use crate::engine::verify::{normal_state, on_wall, pair};
+use crate::engine::scenes::{normal_state, on_wall, pair};
 use crate::engine::{Simulation, SimulationError};
 use crate::material::{Materials, PairTable, reduced_mass, reduced_radius};
 use crate::timestep::{hertz_contact_time, hertz_max_overlap, hertz_normal_stiffness};

@@ -32,7 +32,7 @@ mod same_bits;
 pub mod scenes;
 mod stability;
 mod types;
-pub mod verify;
+
 pub mod viscous;
 
 pub use forces::PARALLEL_MIN_PAIRS;

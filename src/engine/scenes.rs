@@ -10,6 +10,9 @@
 //! formed agglomerate (its coordination is ≈ 0.65 × 12 ≈ 7.8 and it is monodisperse), it is
 //! a reproducible scene with the contact count of one.
 
+use crate::contact::LawKind;
+use crate::engine::{SimConfig, Simulation, Wall};
+use crate::material::Materials;
 use crate::state::{Particles, Vec3};
 
 /// Parameters of [`lattice_cluster`].
@@ -120,6 +123,131 @@ impl SplitMix64 {
     /// Uniform in [0, 1).
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+// Two-body scenes (the contact-law kit, crate::verify; the time-step study; the LAMMPS
+// two-body reference).
+
+/// Particle density of the two-body scenes [kg/m³] (Table 3:1).
+pub const DENSITY: f64 = 2500.0;
+
+/// Two particles on the x axis, surface gap `gap`, approaching at relative speed `speed`
+/// with the centre of mass at rest.
+pub fn pair(
+    law: LawKind,
+    materials: Materials,
+    radii: (f64, f64),
+    gap: f64,
+    speed: f64,
+    dt: f64,
+) -> Simulation {
+    let mut p = Particles::default();
+    p.push(Vec3::zeros(), radii.0, DENSITY, 0);
+    p.push(
+        Vec3::new(radii.0 + radii.1 + gap, 0.0, 0.0),
+        radii.1,
+        DENSITY,
+        0,
+    );
+    let (m0, m1) = (p.mass[0], p.mass[1]);
+    p.velocity[0] = Vec3::new(speed * m1 / (m0 + m1), 0.0, 0.0);
+    p.velocity[1] = Vec3::new(-speed * m0 / (m0 + m1), 0.0, 0.0);
+    let config = SimConfig {
+        materials,
+        wall: None,
+        law,
+        conventions: law.preset_conventions(),
+        time_step: dt,
+    };
+    Simulation::new(config, p).expect("valid verification scene")
+}
+
+/// One particle above the wall z = 0, surface gap `gap`, moving towards it at `speed`.
+pub fn on_wall(
+    law: LawKind,
+    materials: Materials,
+    radius: f64,
+    gap: f64,
+    speed: f64,
+    dt: f64,
+) -> Simulation {
+    let mut p = Particles::default();
+    p.push(Vec3::new(0.0, 0.0, radius + gap), radius, DENSITY, 0);
+    p.velocity[0] = Vec3::new(0.0, 0.0, -speed);
+    let config = SimConfig {
+        materials,
+        wall: Some(Wall {
+            point: Vec3::zeros(),
+            normal: Vec3::z(),
+        }),
+        law,
+        conventions: law.preset_conventions(),
+        time_step: dt,
+    };
+    Simulation::new(config, p).expect("valid verification scene")
+}
+
+/// Normal approach speed (positive approaching) and overlap of body 0 with body 1 or the wall.
+pub fn normal_state(sim: &Simulation) -> (f64, f64) {
+    let p = &sim.particles;
+    match sim.wall() {
+        Some(w) => (
+            -p.velocity[0].dot(&w.normal),
+            p.radius[0] - w.distance(&p.position[0]),
+        ),
+        None => {
+            let d = p.position[1] - p.position[0];
+            let n = d / d.norm();
+            (
+                (p.velocity[0] - p.velocity[1]).dot(&n),
+                p.radius[0] + p.radius[1] - d.norm(),
+            )
+        }
+    }
+}
+
+/// Runs a head-on collision until the bodies separate (or `max_steps`); returns the
+/// rebound-to-impact speed ratio, the contact duration [s], and whether they separated.
+pub fn collide(sim: &mut Simulation, max_steps: u64) -> (f64, f64, bool) {
+    let (v0, _) = normal_state(sim);
+    let mut touching_steps = 0u64;
+    let mut touched = false;
+    for _ in 0..max_steps {
+        sim.step().expect("verification collision stays stable");
+        let (vn, overlap) = normal_state(sim);
+        let engaged = overlap > 0.0;
+        if engaged {
+            touched = true;
+            touching_steps += 1;
+        }
+        let separated = touched && sim.contacts().next().is_none() && vn < 0.0;
+        if separated {
+            return (-vn / v0, touching_steps as f64 * sim.time_step(), true);
+        }
+    }
+    let (vn, _) = normal_state(sim);
+    (-vn / v0, touching_steps as f64 * sim.time_step(), false)
+}
+
+/// Sets the surface gap of body 0 and 1 (or the wall) to −overlap, bodies at rest.
+pub fn place(sim: &mut Simulation, overlap: f64) {
+    let p = &mut sim.particles;
+    if let Some(w) = sim.config.wall {
+        p.position[0] = w.point + w.normal * (p.radius[0] - overlap);
+    } else {
+        p.position[1] = p.position[0] + Vec3::x() * (p.radius[0] + p.radius[1] - overlap);
+    }
+    for v in p.velocity.iter_mut().chain(p.angular_velocity.iter_mut()) {
+        *v = Vec3::zeros();
+    }
+}
+
+/// Normal force on body 0 from body 1 / the wall, positive repulsive [N].
+pub fn normal_force(sim: &Simulation) -> f64 {
+    match sim.wall() {
+        Some(w) => sim.particles.force[0].dot(&w.normal),
+        None => -sim.particles.force[0].x,
     }
 }
 

@@ -1,6 +1,6 @@
 //! `capdem crosscheck lammps two-body`: the same two-body contacts in capdem and in LAMMPS.
 //!
-//! capdem's side is the verification kit's scenes ([`crate::engine::verify`]: `pair`,
+//! capdem's side is the verification kit's scenes ([`crate::engine::scenes`]: `pair`,
 //! `on_wall`, `place`, `collide`); LAMMPS's side is the same scene built from
 //! [`super::mapping::Mapping`]. Each row gives both values, the ratio LAMMPS/capdem that the
 //! equations predict (1 where the conventions match), and a tolerance on
@@ -16,9 +16,10 @@ use super::lammps::{Lammps, LammpsError};
 use super::mapping::{LAMMPS_BREAK_RATIO, Mapping, RadiusClasses, lammps_break_separation};
 use crate::contact::{Conventions, ConventionsPreset, JkrGeometry, LawKind};
 use crate::engine::Simulation;
-use crate::engine::verify::{collide, hertz_contact_time, normal_force, on_wall, pair, place};
+use crate::engine::scenes::{collide, normal_force, on_wall, pair, place};
 use crate::material::{Materials, PairMaterial, PairTable, reduced_mass, reduced_radius};
 use crate::state::Vec3;
+use crate::timestep::hertz_contact_time;
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;

@@ -1,0 +1,176 @@
+//! The contact-law verification kit: two-body checks of every law against theory. The same
+//! code computes the table that `capdem verify contacts` prints and that the
+//! `verification/contacts.rs` tests assert on. Every row carries its tolerance and the basis
+//! of that tolerance.
+//!
+//! One file per family of checks: [`restitution`] (collisions, contact duration, energy),
+//! [`normal`] (Hertz and JKR force curves, sticking), [`tangential`] (objectivity, Coulomb
+//! and rolling limits), [`liquid`] (liquid bridges, lubrication, the stiff step) and
+//! [`input`] (bad-input fixtures). The two-body scenes they run are
+//! [`crate::engine::scenes`]'s.
+
+mod input;
+mod liquid;
+mod normal;
+mod restitution;
+mod tangential;
+
+pub use liquid::stiff_case;
+
+use input::bad_input;
+use liquid::{bridges, stiff, viscous};
+use normal::{hertz_curve, jkr_curve, jkr_sticking};
+use restitution::spec;
+use restitution::{duration_and_energy, restitution};
+use tangential::{coulomb, objectivity};
+
+use crate::contact::LawKind;
+use crate::engine::scenes::{DENSITY, collide, normal_force, on_wall, pair, place};
+use crate::engine::{SimConfig, Simulation};
+use crate::material::{Materials, reduced_mass, reduced_radius};
+use crate::state::{Particles, Vec3};
+use crate::timestep::hertz_contact_time;
+
+/// How measured and expected compare.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Relation {
+    /// |measured − expected| ≤ tolerance.
+    Equal,
+    /// measured ≤ expected + tolerance.
+    AtMost,
+}
+
+/// One row of the verification table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub law: String,
+    pub check: String,
+    pub measured: f64,
+    pub expected: f64,
+    /// Absolute tolerance, in the unit of `measured`.
+    pub tolerance: f64,
+    pub relation: Relation,
+    pub unit: &'static str,
+    pub basis: String,
+}
+
+impl Row {
+    pub fn passed(&self) -> bool {
+        let d = self.measured - self.expected;
+        self.measured.is_finite()
+            && match self.relation {
+                Relation::Equal => d.abs() <= self.tolerance,
+                Relation::AtMost => d <= self.tolerance,
+            }
+    }
+}
+
+fn row(
+    law: &str,
+    check: impl Into<String>,
+    measured: f64,
+    expected: f64,
+    tolerance: f64,
+    unit: &'static str,
+    basis: impl Into<String>,
+) -> Row {
+    Row {
+        law: law.to_string(),
+        check: check.into(),
+        measured,
+        expected,
+        tolerance,
+        relation: Relation::Equal,
+        unit,
+        basis: basis.into(),
+    }
+}
+
+/// Renders the table as aligned text.
+pub fn render(rows: &[Row]) -> String {
+    let cells: Vec<[String; 7]> = rows
+        .iter()
+        .map(|r| {
+            let rel = match r.relation {
+                Relation::Equal => "±",
+                Relation::AtMost => "≤ +",
+            };
+            [
+                r.law.clone(),
+                r.check.clone(),
+                format!("{:.6e} {}", r.measured, r.unit),
+                format!("{:.6e}", r.expected),
+                format!("{rel}{:.2e}", r.tolerance),
+                if r.passed() { "ok" } else { "FAIL" }.to_string(),
+                r.basis.clone(),
+            ]
+        })
+        .collect();
+    let header = [
+        "law",
+        "check",
+        "measured",
+        "expected",
+        "tolerance",
+        "",
+        "basis",
+    ]
+    .map(String::from);
+    let mut width = [0usize; 7];
+    for c in std::iter::once(&header).chain(&cells) {
+        for k in 0..7 {
+            width[k] = width[k].max(c[k].chars().count());
+        }
+    }
+    let mut out = String::new();
+    for c in std::iter::once(&header).chain(&cells) {
+        let mut line = String::new();
+        for k in 0..7 {
+            let pad = width[k] - c[k].chars().count();
+            line.push_str(&c[k]);
+            if k < 6 {
+                line.push_str(&" ".repeat(pad + 2));
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// Table 3:1 materials with one interaction's restitution replaced.
+fn materials_with(restitution: Option<f64>, friction: Option<f64>) -> Materials {
+    let mut m = Materials::table_3_1();
+    if let Some(e) = restitution {
+        m.particle_particle.restitution = e;
+        m.particle_wall.restitution = e;
+    }
+    if let Some(mu) = friction {
+        m.particle_particle.friction = mu;
+        m.particle_wall.friction = mu;
+    }
+    m
+}
+
+fn max_rel(pairs: impl Iterator<Item = (f64, f64)>, scale: f64) -> f64 {
+    pairs
+        .map(|(m, e)| (m - e).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// The whole kit.
+pub fn contacts() -> Vec<Row> {
+    let mut rows = Vec::new();
+    restitution(&mut rows);
+    duration_and_energy(&mut rows);
+    hertz_curve(&mut rows);
+    jkr_curve(&mut rows);
+    jkr_sticking(&mut rows);
+    objectivity(&mut rows);
+    coulomb(&mut rows);
+    bridges(&mut rows);
+    viscous(&mut rows);
+    stiff(&mut rows);
+    bad_input(&mut rows);
+    rows
+}
