@@ -16,6 +16,7 @@ pub mod io;
 pub mod material;
 pub mod neighbors;
 pub mod reference;
+pub mod report;
 pub mod scene;
 pub mod state;
 pub mod sweep;

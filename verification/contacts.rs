@@ -2,7 +2,8 @@
 //! The same rows are what `capdem verify contacts` prints; each carries its tolerance and
 //! the basis of that tolerance. A failing test prints the table rows that failed.
 
-use capdem::verify::{self, Row};
+use capdem::report::verification::render;
+use capdem::verify::{self, CheckRow as Row};
 use std::sync::OnceLock;
 
 fn table() -> &'static [Row] {
@@ -27,11 +28,7 @@ fn assert_rows(law: &str, check_contains: &str, min_rows: usize) {
         .filter(|r| !r.passed())
         .map(|r| (*r).clone())
         .collect();
-    assert!(
-        failed.is_empty(),
-        "failed rows:\n{}",
-        verify::render(&failed)
-    );
+    assert!(failed.is_empty(), "failed rows:\n{}", render(&failed));
 }
 
 #[test]
@@ -138,9 +135,5 @@ fn every_row_passes_and_has_a_basis() {
         assert!(!r.basis.is_empty(), "{} {}: no basis", r.law, r.check);
     }
     let failed: Vec<Row> = table().iter().filter(|r| !r.passed()).cloned().collect();
-    assert!(
-        failed.is_empty(),
-        "failed rows:\n{}",
-        verify::render(&failed)
-    );
+    assert!(failed.is_empty(), "failed rows:\n{}", render(&failed));
 }

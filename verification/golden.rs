@@ -9,7 +9,7 @@
 
 use capdem::golden::conventions;
 use capdem::golden::data::{self, FILES};
-use capdem::golden::report::{Mark, Table};
+use capdem::golden::table::{Mark, Table};
 use capdem::golden::tables::all_tables;
 use serde::Serialize;
 
@@ -63,7 +63,7 @@ fn table(id: &str) -> Table {
         .unwrap_or_else(|| panic!("table {id}"))
 }
 
-fn row<'a>(t: &'a Table, key: &str) -> &'a capdem::golden::report::Row {
+fn row<'a>(t: &'a Table, key: &str) -> &'a capdem::golden::table::Row {
     t.rows
         .iter()
         .find(|r| r.key == key)

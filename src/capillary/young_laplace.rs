@@ -58,7 +58,6 @@ use thiserror::Error;
 use crate::error::{InputError, check};
 
 mod gsl_brent;
-pub mod maps;
 use gsl_brent::IterError;
 
 /// GSL stepper for the meridian ODE.

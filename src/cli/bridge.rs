@@ -379,9 +379,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
         BridgeCommand::Force(a) => force(a),
         BridgeCommand::Rupture(a) => rupture(a),
-        BridgeCommand::Maps(a) => {
-            crate::capillary::young_laplace::maps::run(&a.output, &a.criterion)
-        }
+        BridgeCommand::Maps(a) => crate::report::young_laplace_maps::run(&a.output, &a.criterion),
         BridgeCommand::Table(a) => {
             let t0 = Instant::now();
             let opts = SolverOptions {

@@ -5,9 +5,9 @@ use crate::agglomerate::formation::AgglomerateFile;
 use crate::analysis::BondKind;
 use crate::dt_study::agglomerate::{LadderSettings, study_agglomerate};
 use crate::dt_study::two_body::{self, Model};
-use crate::dt_study::{agglomerate_report, report};
 use crate::impact::run::load_agglomerate_of;
 use crate::io::atomic::write_atomic;
+use crate::report::{dt_study as report, dt_study_agglomerate as agglomerate_report};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]

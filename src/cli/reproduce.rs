@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let table = verify::contacts();
     write_atomic(
         &out.join("verification_contacts.txt"),
-        verify::render(&table).as_bytes(),
+        crate::report::verification::render(&table).as_bytes(),
     )?;
     let failed = table.iter().filter(|r| !r.passed()).count();
     if failed > 0 {
@@ -84,7 +84,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         // The shipped table (built by `capdem bridge table`); the thesis preset rebuilds it.
         CapillaryTable::builtin().save(&table_path)?;
     }
-    crate::capillary::young_laplace::maps::run(&yl, std::path::Path::new("target/criterion"))?;
+    crate::report::young_laplace_maps::run(&yl, std::path::Path::new("target/criterion"))?;
     let _ = writeln!(
         index,
         "| Young–Laplace accuracy of the closed forms | young_laplace/README.md | {:.1} |",

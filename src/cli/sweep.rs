@@ -3,8 +3,9 @@
 
 use crate::error::{InputError, check};
 use crate::io::atomic::write_atomic;
+use crate::report::sweep_figures::write_figures;
 pub use crate::sweep::figures::mean_and_spread;
-use crate::sweep::figures::{liquid_label, thesis_column, write_figures};
+use crate::sweep::figures::{liquid_label, thesis_column};
 use crate::sweep::{
     self, CollectedRun, SweepPlan, THESIS_LIQUID_CONTENTS, THESIS_VELOCITIES, Workers, parse_shard,
     runner::{agglomerate, run_case},

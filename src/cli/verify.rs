@@ -19,7 +19,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.kit {
         Kit::Contacts => {
             let table = verify::contacts();
-            print!("{}", verify::render(&table));
+            print!("{}", crate::report::verification::render(&table));
             let failed = table.iter().filter(|r| !r.passed()).count();
             if failed > 0 {
                 return Err(format!("{failed} of {} checks failed", table.len()).into());

@@ -4,7 +4,4 @@
 //! to paper/timestep/.
 
 pub mod agglomerate;
-pub mod agglomerate_report;
-pub mod plot;
-pub mod report;
 pub mod two_body;

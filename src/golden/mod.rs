@@ -4,5 +4,5 @@
 pub mod compute;
 pub mod conventions;
 pub mod data;
-pub mod report;
+pub mod table;
 pub mod tables;

@@ -4,7 +4,7 @@
 use super::compute::{self, BRIDGE_SHARE, DT_FRACTION, MAX_IMPACT_SPEED, Pair, RuptureLaw};
 use super::conventions::{self, SearchResult, product};
 use super::data::{self, Materials, Printed, PrintedEntry};
-use super::report::{Row, Table};
+use super::table::{Row, Table};
 use crate::agglomerate::size_distribution::{SizeClass, SizeDistribution};
 use crate::timestep;
 
@@ -1282,7 +1282,7 @@ pub fn readme(tables: &[Table]) -> String {
                 } else {
                     format!(" {}", r.unit)
                 },
-                super::report::fmt_sig(r.capdem.unwrap(), 6),
+                crate::io::format::fmt_sig(r.capdem.unwrap(), 6),
                 r.mark().csv(),
                 100.0 * r.relative_difference().unwrap_or(0.0)
             );

@@ -3,5 +3,6 @@
 pub mod atomic;
 pub mod checkpoint;
 pub mod dump;
+pub mod format;
 pub mod picture;
 pub mod vtk;

@@ -4,7 +4,7 @@ use super::*;
 
 /// Bad-input fixtures: verification/fixtures/bad_input/*.toml, each starting with
 /// `# error: <the exact error text>`.
-pub(super) fn bad_input(rows: &mut Vec<Row>) {
+pub(super) fn bad_input(rows: &mut Vec<CheckRow>) {
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/fixtures/bad_input");
     let mut files: Vec<_> = match std::fs::read_dir(&dir) {

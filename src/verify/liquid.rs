@@ -29,7 +29,7 @@ pub(super) fn bridge_cases() -> [(&'static str, (f64, Option<f64>)); 3] {
 }
 
 /// Liquid bridge: force at contact, ranged force, rupture, conservation, many bridges.
-pub(super) fn bridges(rows: &mut Vec<Row>) {
+pub(super) fn bridges(rows: &mut Vec<CheckRow>) {
     use crate::capillary::closed_form as cf;
     let liquid = crate::material::Liquid::table_3_1();
     let gamma = liquid.surface_tension;
@@ -198,7 +198,7 @@ pub(super) fn bridges(rows: &mut Vec<Row>) {
         })
         .sum();
     let bridges = sim.bonds().len();
-    rows.push(Row {
+    rows.push(CheckRow {
         relation: Relation::AtMost,
         ..row(
             "bridge",
@@ -231,7 +231,7 @@ pub(super) fn bridges(rows: &mut Vec<Row>) {
 }
 
 /// Nase viscous force, eqs 55/56 with R* and H clamped at H_min = 1e-3 R*.
-pub(super) fn viscous(rows: &mut Vec<Row>) {
+pub(super) fn viscous(rows: &mut Vec<CheckRow>) {
     use crate::capillary::closed_form as cf;
     let liquid = crate::material::Liquid::table_3_1();
     let (mu, gamma, theta) = (liquid.viscosity, liquid.surface_tension, 5f64.to_radians());
@@ -345,7 +345,7 @@ pub fn stiff_case() -> (f64, f64) {
     (lo, expected)
 }
 
-pub(super) fn stiff(rows: &mut Vec<Row>) {
+pub(super) fn stiff(rows: &mut Vec<CheckRow>) {
     let (measured, expected) = stiff_case();
     rows.push(row(
         "viscous",

@@ -42,7 +42,7 @@ pub enum Relation {
 
 /// One row of the verification table.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Row {
+pub struct CheckRow {
     pub law: String,
     pub check: String,
     pub measured: f64,
@@ -54,7 +54,7 @@ pub struct Row {
     pub basis: String,
 }
 
-impl Row {
+impl CheckRow {
     pub fn passed(&self) -> bool {
         let d = self.measured - self.expected;
         self.measured.is_finite()
@@ -73,8 +73,8 @@ fn row(
     tolerance: f64,
     unit: &'static str,
     basis: impl Into<String>,
-) -> Row {
-    Row {
+) -> CheckRow {
+    CheckRow {
         law: law.to_string(),
         check: check.into(),
         measured,
@@ -84,58 +84,6 @@ fn row(
         unit,
         basis: basis.into(),
     }
-}
-
-/// Renders the table as aligned text.
-pub fn render(rows: &[Row]) -> String {
-    let cells: Vec<[String; 7]> = rows
-        .iter()
-        .map(|r| {
-            let rel = match r.relation {
-                Relation::Equal => "±",
-                Relation::AtMost => "≤ +",
-            };
-            [
-                r.law.clone(),
-                r.check.clone(),
-                format!("{:.6e} {}", r.measured, r.unit),
-                format!("{:.6e}", r.expected),
-                format!("{rel}{:.2e}", r.tolerance),
-                if r.passed() { "ok" } else { "FAIL" }.to_string(),
-                r.basis.clone(),
-            ]
-        })
-        .collect();
-    let header = [
-        "law",
-        "check",
-        "measured",
-        "expected",
-        "tolerance",
-        "",
-        "basis",
-    ]
-    .map(String::from);
-    let mut width = [0usize; 7];
-    for c in std::iter::once(&header).chain(&cells) {
-        for k in 0..7 {
-            width[k] = width[k].max(c[k].chars().count());
-        }
-    }
-    let mut out = String::new();
-    for c in std::iter::once(&header).chain(&cells) {
-        let mut line = String::new();
-        for k in 0..7 {
-            let pad = width[k] - c[k].chars().count();
-            line.push_str(&c[k]);
-            if k < 6 {
-                line.push_str(&" ".repeat(pad + 2));
-            }
-        }
-        out.push_str(line.trim_end());
-        out.push('\n');
-    }
-    out
 }
 
 /// Table 3:1 materials with one interaction's restitution replaced.
@@ -159,7 +107,7 @@ fn max_rel(pairs: impl Iterator<Item = (f64, f64)>, scale: f64) -> f64 {
 }
 
 /// The whole kit.
-pub fn contacts() -> Vec<Row> {
+pub fn contacts() -> Vec<CheckRow> {
     let mut rows = Vec::new();
     restitution(&mut rows);
     duration_and_energy(&mut rows);

@@ -3,7 +3,7 @@
 use super::*;
 
 /// Hertz F(δ) load and unload against eq 4.
-pub(super) fn hertz_curve(rows: &mut Vec<Row>) {
+pub(super) fn hertz_curve(rows: &mut Vec<CheckRow>) {
     let radius = 11e-6;
     for &wall in &[false, true] {
         let kind = if wall { "pw" } else { "pp" };
@@ -48,7 +48,7 @@ pub(super) fn hertz_curve(rows: &mut Vec<Row>) {
 }
 
 /// JKR F(δ) load/unload: pull-off force, critical overlap, loop energy.
-pub(super) fn jkr_curve(rows: &mut Vec<Row>) {
+pub(super) fn jkr_curve(rows: &mut Vec<CheckRow>) {
     use crate::contact::JkrGeometry;
     let radius = 11e-6;
     for &wall in &[false, true] {
@@ -202,7 +202,7 @@ pub(super) fn jkr_curve(rows: &mut Vec<Row>) {
 }
 
 /// JKR sticking velocity by bisection against the elastic energy balance.
-pub(super) fn jkr_sticking(rows: &mut Vec<Row>) -> f64 {
+pub(super) fn jkr_sticking(rows: &mut Vec<CheckRow>) -> f64 {
     use crate::contact::JkrGeometry;
     let radius = 11e-6;
     let m = materials_with(Some(1.0), None);

@@ -52,7 +52,7 @@ pub(super) fn run_collision(
 }
 
 /// Restitution: head-on collisions, frictionless Hertz with restitution damping.
-pub(super) fn restitution(rows: &mut Vec<Row>) {
+pub(super) fn restitution(rows: &mut Vec<CheckRow>) {
     let radius = 11e-6;
     // Basis of the tolerance: contact onset and release fall inside a step, a first-order
     // error in dt/t_c; the convergence rows below show it (≈ 0.1–0.8 e dt/t_c measured),
@@ -96,7 +96,7 @@ pub(super) fn restitution(rows: &mut Vec<Row>) {
 }
 
 /// Contact duration against eq 61 (e = 1), and energy conservation (e = 1, no friction).
-pub(super) fn duration_and_energy(rows: &mut Vec<Row>) {
+pub(super) fn duration_and_energy(rows: &mut Vec<CheckRow>) {
     let radius = 11e-6;
     for &wall in &[false, true] {
         let kind = if wall { "pw" } else { "pp" };

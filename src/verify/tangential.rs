@@ -8,7 +8,7 @@ pub(super) fn rotation(axis: Vec3, angle: f64) -> nalgebra::Rotation3<f64> {
 
 /// Objectivity: static rigid rotation of a loaded contact with spring history, and a
 /// steady rigid rotation of a loaded contact.
-pub(super) fn objectivity(rows: &mut Vec<Row>) {
+pub(super) fn objectivity(rows: &mut Vec<CheckRow>) {
     let radius = 11e-6;
     let load = |rot: nalgebra::Rotation3<f64>| {
         let m = materials_with(Some(0.5), None);
@@ -98,7 +98,7 @@ pub(super) fn objectivity(rows: &mut Vec<Row>) {
 }
 
 /// Coulomb limit (Mindlin spring, μ|F_n|; JKR μ(F_n + 2F_c)) and rolling torque.
-pub(super) fn coulomb(rows: &mut Vec<Row>) {
+pub(super) fn coulomb(rows: &mut Vec<CheckRow>) {
     let radius = 11e-6;
     for &law in &[LawKind::Hertz, LawKind::DryJkr] {
         let m = materials_with(Some(1.0), None);

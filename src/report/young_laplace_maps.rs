@@ -10,9 +10,11 @@ use std::path::Path;
 use plotters::prelude::*;
 use rayon::prelude::*;
 
-use super::{BridgeError, BridgeSpec, SolverOptions, Stepper, rupture, solve};
 use crate::capillary::closed_form as cf;
 use crate::capillary::table::{CapillaryTable, TableGrid};
+use crate::capillary::young_laplace::{
+    BridgeError, BridgeSpec, SolverOptions, Stepper, rupture, solve,
+};
 use crate::io::atomic::write_atomic;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;

@@ -1,4 +1,5 @@
-//! Log–log line charts (SVG, plotters) for the time-step study.
+//! The shared plotting helpers (SVG, plotters): log–log line charts (the time-step study),
+//! colours, fonts and padded axis ranges (the sweep figures).
 
 use plotters::prelude::*;
 
@@ -164,4 +165,27 @@ pub fn lines_svg(
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+/// The k-th colour of plotters' 99-colour palette.
+pub fn colour(k: usize) -> RGBColor {
+    let (r, g, b) = Palette99::pick(k).rgb();
+    RGBColor(r, g, b)
+}
+
+/// A black sans-serif font of `size` points.
+pub fn font(size: u32) -> TextStyle<'static> {
+    ("sans-serif", size).into_font().color(&BLACK)
+}
+
+/// (lower, upper) with a margin; a flat or empty range is widened.
+pub fn padded(values: impl Iterator<Item = f64>, fraction: f64) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = fraction * (hi - lo).max(1e-3 * hi.abs().max(1e-9));
+    (lo - pad, hi + pad)
 }

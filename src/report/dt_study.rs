@@ -1,7 +1,7 @@
 //! CSV, Markdown and SVG output of the two-body study.
 
-use super::plot::{Series, loglog_svg};
-use super::two_body::{CaseResult, Geometry, Model, Outcome, run};
+use crate::dt_study::two_body::{CaseResult, Geometry, Model, Outcome, run};
+use crate::report::plot::{Series, loglog_svg};
 
 /// The time steps the tables show errors at [s] (the thesis's 0.1 ns, then the list).
 pub const TABLE_DTS: [f64; 6] = [0.1e-9, 0.2e-9, 0.5e-9, 1e-9, 2e-9, 5e-9];
@@ -113,7 +113,7 @@ pub fn candidate_runs(results: &[CaseResult]) -> Vec<CandidateRun> {
             ("capdem eq 61, 1 %", 0.01 * r.scales.hertz_contact_time),
         ] {
             let run = run(c, dt);
-            let e = super::two_body::errors(&run, &r.runs[0], c.speed);
+            let e = crate::dt_study::two_body::errors(&run, &r.runs[0], c.speed);
             out.push(CandidateRun {
                 label: label.into(),
                 case: k,

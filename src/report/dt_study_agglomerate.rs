@@ -1,7 +1,7 @@
 //! CSV, Markdown and SVG output of the agglomerate impact study.
 
-use super::agglomerate::{ImpactRun, Ladder, impact_errors};
-use super::plot::{Series, loglog_svg};
+use crate::dt_study::agglomerate::{ImpactRun, Ladder, impact_errors};
+use crate::report::plot::{Series, loglog_svg};
 
 fn pct(x: f64) -> String {
     if x.is_infinite() {
