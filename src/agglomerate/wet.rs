@@ -22,8 +22,7 @@ use crate::error::{InputError, check};
 use crate::scene::Scene;
 use crate::state::Vec3;
 
-/// Fraction of the engine's stable-step estimate used for wet runs.
-pub const WET_STEP_FRACTION: f64 = 0.5;
+pub use crate::scene::protocol::WET_STEP_FRACTION;
 
 /// Wetting settings.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -41,8 +41,7 @@ use std::path::{Path, PathBuf};
 /// 1006: the fragmented share in each sample and the stopping rule's fragment tolerance.
 pub const IMPACT_CHECKPOINT_VERSION: u32 = 1006;
 
-/// Steps per Hertz contact time for the dry default step.
-pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
+pub use crate::scene::protocol::IMPACT_STEPS_PER_CONTACT;
 
 /// Impact settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -640,7 +640,7 @@ pub fn write_figures(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::figures::testing::{numbers, run};
+    use crate::sweep::figures::testing::{numbers, run, two_seeds};
 
     fn temp_dir(name: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("capdem-figures-{}-{name}", std::process::id()));

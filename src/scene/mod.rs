@@ -17,9 +17,9 @@
 
 pub mod derived;
 pub mod locate;
+pub mod protocol;
 pub mod reference;
 
-use crate::agglomerate::formation::{FormationSettings, RestCriterion};
 use crate::agglomerate::size_distribution::{SizeClass, SizeDistribution, SplitMix64};
 use crate::contact::{
     BridgeForce, BridgeRupture, ContactForceRadius, Conventions, ConventionsPreset, FrictionLimit,
@@ -30,6 +30,7 @@ use crate::error::{InputError, check};
 use crate::impact::stopping::StoppingRule;
 use crate::material::{Interaction, Liquid, Material, Materials};
 use crate::state::{Particles, Vec3};
+use protocol::{FormationSettings, RestCriterion};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -318,8 +319,8 @@ impl Default for FormationSpec {
             seed: f.seed,
             insertion_packing: f.insertion_packing,
             force_factor: f.force_factor,
-            steps_per_contact: crate::agglomerate::formation::FORMATION_STEPS_PER_CONTACT,
-            reference_speed: crate::agglomerate::formation::FORMATION_REFERENCE_SPEED,
+            steps_per_contact: protocol::FORMATION_STEPS_PER_CONTACT,
+            reference_speed: protocol::FORMATION_REFERENCE_SPEED,
             time_step: f.time_step,
             max_stage_time: f.max_stage_time,
             rest: RestCriterion::default(),
@@ -349,7 +350,7 @@ impl Default for WettingSpec {
     fn default() -> Self {
         WettingSpec {
             liquid_content: None,
-            step_fraction: crate::agglomerate::wet::WET_STEP_FRACTION,
+            step_fraction: protocol::WET_STEP_FRACTION,
             time_step: None,
             viscous_integration: ViscousIntegration::Explicit,
             max_time: 5e-3,
@@ -443,8 +444,8 @@ impl Default for ImpactSpec {
         ImpactSpec {
             velocity: None,
             gap: 1e-6,
-            steps_per_contact: crate::impact::run::IMPACT_STEPS_PER_CONTACT,
-            wet_step_fraction: crate::agglomerate::wet::WET_STEP_FRACTION,
+            steps_per_contact: protocol::IMPACT_STEPS_PER_CONTACT,
+            wet_step_fraction: protocol::WET_STEP_FRACTION,
             time_step: None,
             viscous_integration: ViscousIntegration::Explicit,
             cg_tolerance: crate::engine::viscous::CG_TOLERANCE,

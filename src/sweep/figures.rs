@@ -579,21 +579,11 @@ pub(crate) mod testing {
             summary,
         }
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::testing::{numbers, run};
-    use super::*;
-
-    /// Interpolations below are exact in a few ulps; 1e-12 allows for the rounding of
-    /// x0 + t (x1 − x0) with O(1) numbers.
-    const TOL: f64 = 1e-12;
 
     /// Dry, seeds 1 and 2 at 1, 2 and 3 m/s, plan order (liquid → seed → velocity).
     /// Fragmentation [%]: seed 1: 0, 6, 30; seed 2: 2, 4, 50.
     /// Δ: seed 1: 1, 4, 9; seed 2: 3, 6, 11.
-    fn two_seeds() -> Vec<CollectedRun> {
+    pub(crate) fn two_seeds() -> Vec<CollectedRun> {
         let table = [
             (1, [(1.0, 0.0, 1.0), (2.0, 6.0, 4.0), (3.0, 30.0, 9.0)]),
             (2, [(1.0, 2.0, 3.0), (2.0, 4.0, 6.0), (3.0, 50.0, 11.0)]),
@@ -606,6 +596,16 @@ mod tests {
             })
             .collect()
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testing::two_seeds;
+    use super::*;
+
+    /// Interpolations below are exact in a few ulps; 1e-12 allows for the rounding of
+    /// x0 + t (x1 − x0) with O(1) numbers.
+    const TOL: f64 = 1e-12;
 
     #[test]
     fn seed_stats_are_mean_sample_sd_min_max() {
