@@ -1,6 +1,8 @@
 //! capdem: a verification-first discrete element workbench for wet and dry
 //! agglomerates impacting a flat wall. Units: SI everywhere (see [`units`]).
 
+#![warn(missing_docs)]
+
 pub mod agglomerate;
 pub mod analysis;
 pub mod capillary;

@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 /// Elastic and surface properties of one solid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Material {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub young_modulus: f64,
     /// Poisson's ratio ν [-].
     pub poisson_ratio: f64,
@@ -20,7 +20,7 @@ pub struct Material {
     pub density: f64,
     /// Interface (surface) energy W used by JKR [J/m²].
     pub surface_energy: f64,
-    /// Contact angle θ of the liquid on this solid [rad].
+    /// Contact angle θ of the liquid on this solid \[rad\].
     pub contact_angle: f64,
 }
 
@@ -248,13 +248,13 @@ impl Materials {
 /// material pair so the pair loop does no divisions of moduli.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairMaterial {
-    /// E*, eq 10: 1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j [Pa].
+    /// E*, eq 10: 1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j \[Pa\].
     pub e_star: f64,
-    /// G*, eq 11 corrected (spec §3): 1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j [Pa].
+    /// G*, eq 11 corrected (spec §3): 1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j \[Pa\].
     pub g_star: f64,
     /// Interface energy of the pair, eq 58: W = √(W_i W_j) [J/m²].
     pub surface_energy: f64,
-    /// Effective contact angle (θ_i + θ_j)/2 [rad].
+    /// Effective contact angle (θ_i + θ_j)/2 \[rad\].
     pub contact_angle: f64,
     /// Restitution coefficient e and its β (eq 8).
     pub restitution: f64,
@@ -322,7 +322,7 @@ impl PairTable {
     }
 }
 
-/// Reduced radius R*: 1/R* = 1/R_i + 1/R_j; wall (`None`): R_i [m].
+/// Reduced radius R*: 1/R* = 1/R_i + 1/R_j; wall (`None`): R_i \[m\].
 pub fn reduced_radius(r_i: f64, r_j: Option<f64>) -> f64 {
     match r_j {
         Some(r_j) => r_i * r_j / (r_i + r_j),
@@ -330,7 +330,7 @@ pub fn reduced_radius(r_i: f64, r_j: Option<f64>) -> f64 {
     }
 }
 
-/// Reduced mass m* = m_i m_j/(m_i + m_j); wall (`None`): m_i [kg].
+/// Reduced mass m* = m_i m_j/(m_i + m_j); wall (`None`): m_i \[kg\].
 pub fn reduced_mass(m_i: f64, m_j: Option<f64>) -> f64 {
     match m_j {
         Some(m_j) => m_i * m_j / (m_i + m_j),

@@ -15,7 +15,7 @@ pub struct NeighborList {
     /// Candidate pairs (i < j), sorted.
     pub pairs: Vec<(u32, u32)>,
     reference: Vec<Vec3>,
-    /// Interaction range and skin of the last build [m].
+    /// Interaction range and skin of the last build \[m\].
     pub range: f64,
     pub skin: f64,
     /// Number of builds so far.

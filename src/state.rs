@@ -9,23 +9,23 @@ pub type Vec3 = Vector3<f64>;
 /// The spheres of a scene. Every `Vec` has the same length; index `i` is particle `i`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
-    /// Centre position [m].
+    /// Centre position \[m\].
     pub position: Vec<Vec3>,
     /// Translational velocity [m/s].
     pub velocity: Vec<Vec3>,
     /// Angular velocity [rad/s].
     pub angular_velocity: Vec<Vec3>,
-    /// Force accumulated in the current step [N].
+    /// Force accumulated in the current step \[N\].
     pub force: Vec<Vec3>,
     /// Torque accumulated in the current step [N·m].
     pub torque: Vec<Vec3>,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: Vec<f64>,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: Vec<f64>,
     /// Index into the scene's material table.
     pub material: Vec<u16>,
-    /// Free surface liquid not held in any bridge [m³].
+    /// Free surface liquid not held in any bridge \[m³\].
     pub liquid: Vec<f64>,
 }
 
@@ -57,7 +57,7 @@ impl Particles {
         sphere_inertia(self.mass[i], self.radius[i])
     }
 
-    /// Total mass [kg].
+    /// Total mass \[kg\].
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
     }

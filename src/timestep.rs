@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 
 /// Hertz contact time of Marshall & Li (2014), eq 61:
-/// t_c = 2.868 (m*² / (E*² R* v))^{1/5} [s], for an impact at normal speed `speed` [m/s].
+/// t_c = 2.868 (m*² / (E*² R* v))^{1/5} \[s\], for an impact at normal speed `speed` [m/s].
 ///
 /// 2.868 is the exact Hertz value: the duration of an elastic Hertz impact is
 /// 2.94 δ_max/v (Johnson 1985, §11.4) with δ_max from [`hertz_max_overlap`], and
@@ -16,7 +16,7 @@ pub fn hertz_contact_time(reduced_mass: f64, modulus: f64, reduced_radius: f64, 
     2.868 * (reduced_mass.powi(2) / (modulus.powi(2) * reduced_radius * speed)).powf(0.2)
 }
 
-/// Largest overlap of an elastic Hertz impact at normal speed v [m]: energy balance
+/// Largest overlap of an elastic Hertz impact at normal speed v \[m\]: energy balance
 /// ½ m* v² = (8/15) E* √R* δ^{5/2} with eq 4, δ_max = (15 m* v² / (16 E* √R*))^{2/5}.
 pub fn hertz_max_overlap(reduced_mass: f64, modulus: f64, reduced_radius: f64, speed: f64) -> f64 {
     (15.0 * reduced_mass * speed * speed / (16.0 * modulus * reduced_radius.sqrt())).powf(0.4)
@@ -28,7 +28,7 @@ pub fn hertz_normal_stiffness(modulus: f64, reduced_radius: f64, overlap: f64) -
     2.0 * modulus * (reduced_radius * overlap).sqrt()
 }
 
-/// Period of a linear mass–spring oscillator, 2π √(m/k) [s]: the physical reading of
+/// Period of a linear mass–spring oscillator, 2π √(m/k) \[s\]: the physical reading of
 /// eq 62 (Crowe 2011), with k a stiffness in N/m.
 pub fn oscillator_period(mass: f64, stiffness: f64) -> f64 {
     2.0 * PI * (mass / stiffness).sqrt()
@@ -47,7 +47,7 @@ pub fn eq62_as_printed(mass: f64, radius: f64, modulus: f64, poisson: f64) -> f6
 }
 
 /// Relaxation time m*/c of the viscous bridge force (eq 55) at its cutoff gap:
-/// c = 6πμR*²/H_min with H_min = `min_gap_ratio` · R* (thesis 3.3.2.2: 10⁻³) [s].
+/// c = 6πμR*²/H_min with H_min = `min_gap_ratio` · R* (thesis 3.3.2.2: 10⁻³) \[s\].
 /// An explicit integrator needs dt well below this where the bridge is in contact.
 pub fn viscous_relaxation_time(
     reduced_mass: f64,
@@ -62,11 +62,11 @@ pub fn viscous_relaxation_time(
 /// Time scales of one contact, each a candidate bound on a stable, accurate time step.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TimeScales {
-    /// Hertz contact time, eq 61 [s].
+    /// Hertz contact time, eq 61 \[s\].
     pub hertz_contact_time: f64,
-    /// Oscillator period 2π√(m*/S_n) with S_n (eq 8) at the Hertz maximum overlap [s].
+    /// Oscillator period 2π√(m*/S_n) with S_n (eq 8) at the Hertz maximum overlap \[s\].
     pub oscillator_period: f64,
-    /// Viscous relaxation time m*/c of eq 55 at H_min (`None` for dry contacts) [s].
+    /// Viscous relaxation time m*/c of eq 55 at H_min (`None` for dry contacts) \[s\].
     pub viscous_relaxation: Option<f64>,
 }
 

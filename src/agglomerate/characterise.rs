@@ -34,11 +34,11 @@ pub struct Characterisation {
     pub mass_kg: f64,
     pub radius_min_m: f64,
     pub radius_max_m: f64,
-    /// Σ particle volume [m³].
+    /// Σ particle volume \[m³\].
     pub solid_volume_m3: f64,
-    /// Mass-weighted radius of gyration of the solid [m].
+    /// Mass-weighted radius of gyration of the solid \[m\].
     pub radius_of_gyration_m: f64,
-    /// √(5/3) R_g [m].
+    /// √(5/3) R_g \[m\].
     pub equivalent_radius_m: f64,
     /// 1 − ΣV_p / (4/3 π R³), R = √(5/3) R_g.
     pub porosity_gyration: f64,
@@ -46,10 +46,10 @@ pub struct Characterisation {
     pub porosity_core: f64,
     /// Bonds (pairs).
     pub bonds: usize,
-    /// coordination_histogram[k] = particles with k bonds.
+    /// `coordination_histogram[k]` = particles with k bonds.
     pub coordination_histogram: Vec<usize>,
     pub mean_coordination: f64,
-    /// Σ E_bond over the bonds [J].
+    /// Σ E_bond over the bonds \[J\].
     #[serde(rename = "bond_energy_J")]
     pub bond_energy_j: f64,
     /// (V [m/s], Δ = ½ M V² / ΣE_bond) at the Table 4:1 velocities.
@@ -121,7 +121,7 @@ fn gyration(p: &Particles) -> (Vec3, f64) {
     (centre, rg2.sqrt())
 }
 
-/// Equivalent radius √(5/3) R_g [m], as [`characterise`] gives it, without the rest (the
+/// Equivalent radius √(5/3) R_g \[m\], as [`characterise`] gives it, without the rest (the
 /// core porosity's grid among it).
 pub fn equivalent_radius(p: &Particles) -> f64 {
     (5.0f64 / 3.0).sqrt() * gyration(p).1

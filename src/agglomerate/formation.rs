@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! Dry agglomerate formation (thesis 3.3.3), and the agglomerate file all later stages read.
 //!
 //! 1. Radii from the Table 3:3 distribution (seeded, [`SizeDistribution::sample_radii`]).

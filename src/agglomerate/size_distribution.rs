@@ -7,7 +7,7 @@
 use crate::error::{InputError, check};
 use std::f64::consts::PI;
 
-/// One radius class: radii uniform on [r_min, r_max] [m], carrying `mass_share` of the mass.
+/// One radius class: radii uniform on [r_min, r_max] \[m\], carrying `mass_share` of the mass.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SizeClass {
     pub r_min: f64,
@@ -154,8 +154,8 @@ impl SizeDistribution {
         counts
     }
 
-    /// Expected total mass of particles with the given class counts [kg], radii uniform in
-    /// each class, and its standard deviation over random draws of the radii [kg].
+    /// Expected total mass of particles with the given class counts \[kg\], radii uniform in
+    /// each class, and its standard deviation over random draws of the radii \[kg\].
     pub fn mass_of_counts(&self, counts: &[usize], density: f64) -> (f64, f64) {
         let volume = 4.0 / 3.0 * PI;
         let (mut mean, mut var) = (0.0, 0.0);
@@ -167,7 +167,7 @@ impl SizeDistribution {
         (mean, var.sqrt())
     }
 
-    /// Seeded sample of `n` radii [m]: [`Self::particle_counts`] per class, each radius
+    /// Seeded sample of `n` radii \[m\]: [`Self::particle_counts`] per class, each radius
     /// uniform in its class; ordered by class. The same seed gives the same radii.
     pub fn sample_radii(&self, n: usize, seed: u64) -> Vec<f64> {
         let mut rng = SplitMix64(seed);

@@ -116,7 +116,7 @@ pub fn neighbour_lists(points: &[Vec3], radius: f64) -> Vec<Vec<u32>> {
         .collect()
 }
 
-/// Clusters `points` with neighbour radius `radius` [m] (≤ counts as a neighbour) and
+/// Clusters `points` with neighbour radius `radius` \[m\] (≤ counts as a neighbour) and
 /// `min_points` (the point itself included) as described in the module doc.
 ///
 /// # Panics

@@ -49,23 +49,23 @@ pub enum BondModel {
         interface_energy_pp: f64,
         /// Particle–wall interface energy W_pw = √(W_p W_w) (eq 58) [J/m²].
         interface_energy_pw: f64,
-        /// Particle–particle effective modulus E* (eq 10) [Pa].
+        /// Particle–particle effective modulus E* (eq 10) \[Pa\].
         effective_modulus_pp: f64,
     },
     /// Pendular bridges: wall force 4πR_iγ cos θ (eq 59); bond energy 2πRγ cos θ δ_eq (eq 69).
     Wet {
         /// Liquid surface tension γ [N/m].
         surface_tension: f64,
-        /// Effective particle–particle contact angle θ [rad].
+        /// Effective particle–particle contact angle θ \[rad\].
         contact_angle_pp: f64,
-        /// Effective particle–wall contact angle (θ_p + θ_w)/2 [rad].
+        /// Effective particle–wall contact angle (θ_p + θ_w)/2 \[rad\].
         contact_angle_pw: f64,
-        /// Particle–particle effective modulus E* (eq 10) [Pa], for the Hertz overlap δ_eq.
+        /// Particle–particle effective modulus E* (eq 10) \[Pa\], for the Hertz overlap δ_eq.
         effective_modulus_pp: f64,
     },
 }
 
-/// Effective modulus of a pair, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (eq 10) [Pa].
+/// Effective modulus of a pair, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (eq 10) \[Pa\].
 pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
     1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
 }
@@ -165,7 +165,7 @@ impl BondModel {
         Ok(())
     }
 
-    /// Force needed to pull a particle of radius `r` [m] off the wall [N], positive:
+    /// Force needed to pull a particle of radius `r` \[m\] off the wall \[N\], positive:
     /// dry (3/2)πR*W_pw with R* = r (eq 66, the JKR pull-off force eq 14 at a wall);
     /// wet 4πrγ cos θ_pw (eq 59, the in-contact capillary force at a wall).
     pub fn wall_pull_off_force(&self, r: f64) -> f64 {
@@ -182,7 +182,7 @@ impl BondModel {
         }
     }
 
-    /// Energy of one particle–particle bond of radii `r1`, `r2` [J], positive (eqs 68, 69).
+    /// Energy of one particle–particle bond of radii `r1`, `r2` \[J\], positive (eqs 68, 69).
     pub fn bond_energy(&self, r1: f64, r2: f64) -> f64 {
         let r_star = r1 * r2 / (r1 + r2);
         match *self {
@@ -211,12 +211,12 @@ impl BondModel {
     }
 }
 
-/// JKR equilibrium contact radius a0 = (9πWR*²/(2E*))^{1/3} (eq 15, cube root restored) [m].
+/// JKR equilibrium contact radius a0 = (9πWR*²/(2E*))^{1/3} (eq 15, cube root restored) \[m\].
 pub fn jkr_equilibrium_radius(r_star: f64, w: f64, e_star: f64) -> f64 {
     (9.0 * PI * w * r_star * r_star / (2.0 * e_star)).cbrt()
 }
 
-/// Dry bond energy |E_bond| = 0.6πa0²W (eq 68, Israelachvili 2011) [J]; the thesis prints it
+/// Dry bond energy |E_bond| = 0.6πa0²W (eq 68, Israelachvili 2011) \[J\]; the thesis prints it
 /// with a minus sign (a bound state); Δ uses its magnitude.
 pub fn jkr_bond_energy(r_star: f64, w: f64, e_star: f64) -> f64 {
     let a0 = jkr_equilibrium_radius(r_star, w, e_star);
@@ -224,12 +224,12 @@ pub fn jkr_bond_energy(r_star: f64, w: f64, e_star: f64) -> f64 {
 }
 
 /// Hertz overlap at which the elastic repulsion (4/3)E*√R* δ^{3/2} (eq 4) balances a constant
-/// attraction `force` [N]: δ_eq = (3F/(4E*√R*))^{2/3} [m].
+/// attraction `force` \[N\]: δ_eq = (3F/(4E*√R*))^{2/3} \[m\].
 pub fn hertz_equilibrium_overlap(force: f64, r_star: f64, e_star: f64) -> f64 {
     (3.0 * force / (4.0 * e_star * r_star.sqrt())).powf(2.0 / 3.0)
 }
 
-/// Wet bond energy E_bond = ∫₀^δ_eq 2πRγ cos θ dδ = 2πRγ cos θ δ_eq (eq 69) [J]: the overlap-
+/// Wet bond energy E_bond = ∫₀^δ_eq 2πRγ cos θ dδ = 2πRγ cos θ δ_eq (eq 69) \[J\]: the overlap-
 /// independent contact force (eq 60) times the equilibrium overlap. The thesis does not say how
 /// δ_eq was found; here it is the Hertz overlap under that same capillary force
 /// ([`hertz_equilibrium_overlap`]), the rest state of a wet pair with no other load.

@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use thiserror::Error;
 
-/// Thesis neighbour radius for DBSCAN (3.5) [m].
+/// Thesis neighbour radius for DBSCAN (3.5) \[m\].
 pub const THESIS_NEIGHBOUR_RADIUS: f64 = 70e-6;
 /// Thesis minimum fragment size, the point itself included (3.5).
 pub const THESIS_MIN_POINTS: usize = 3;
@@ -44,7 +44,7 @@ pub const THESIS_MIN_POINTS: usize = 3;
 /// [`crate::io::dump::DumpFrame`] (`frame.as_input()`).
 #[derive(Debug, Clone, Copy)]
 pub struct AnalysisInput<'a> {
-    /// Positions [m], velocities [m/s], radii [m] and masses [kg] are read.
+    /// Positions \[m\], velocities [m/s], radii \[m\] and masses \[kg\] are read.
     pub particles: &'a Particles,
     /// Current particle–particle bonds (see the module doc), 0-based indices.
     pub bonds: &'a [(u32, u32)],
@@ -52,7 +52,7 @@ pub struct AnalysisInput<'a> {
     pub initial_bonds: &'a [(u32, u32)],
     /// Particles currently held by the wall, each once.
     pub wall_contacts: &'a [u32],
-    /// Σ ½ m v² of the agglomerate at the start of the impact [J] (numerator of eq 67);
+    /// Σ ½ m v² of the agglomerate at the start of the impact \[J\] (numerator of eq 67);
     /// `None` leaves Δ unset. See [`kinetic_energy`].
     pub incident_kinetic_energy: Option<f64>,
 }
@@ -60,7 +60,7 @@ pub struct AnalysisInput<'a> {
 /// How to analyse: DBSCAN parameters and the material laws of the bonds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AnalysisSettings {
-    /// DBSCAN neighbour radius ε [m]; thesis 70 µm.
+    /// DBSCAN neighbour radius ε \[m\]; thesis 70 µm.
     pub neighbour_radius: f64,
     /// DBSCAN minPts, the point itself included; thesis 3.
     pub min_points: usize,
@@ -132,7 +132,7 @@ pub enum AnalysisError {
     },
 }
 
-/// Σ ½ m |v|² over all particles [J] (translational only, as eq 67).
+/// Σ ½ m |v|² over all particles \[J\] (translational only, as eq 67).
 pub fn kinetic_energy(particles: &Particles) -> f64 {
     particles
         .mass
@@ -388,23 +388,23 @@ pub struct Summary {
     pub singles: usize,
     /// Particles held by the wall.
     pub captured_particles: usize,
-    /// Σ wall pull-off forces [N].
+    /// Σ wall pull-off forces \[N\].
     #[serde(rename = "adhesive_force_N")]
     pub adhesive_force_n: f64,
-    /// Agglomerate mass [kg].
+    /// Agglomerate mass \[kg\].
     pub mass_kg: f64,
     /// Bond counts behind eqs 63, 64.
     pub bond_counts: BondStats,
-    /// Σ E_bond over the initial bonds [J] (denominator of eq 67).
+    /// Σ E_bond over the initial bonds \[J\] (denominator of eq 67).
     #[serde(rename = "bond_energy_J")]
     pub bond_energy_j: f64,
-    /// Σ ½ m v² at impact [J] (numerator of eq 67).
+    /// Σ ½ m v² at impact \[J\] (numerator of eq 67).
     #[serde(rename = "incident_kinetic_energy_J")]
     pub incident_kinetic_energy_j: Option<f64>,
-    /// Σ ½ m v² of the analysed state [J].
+    /// Σ ½ m v² of the analysed state \[J\].
     #[serde(rename = "kinetic_energy_J")]
     pub kinetic_energy_j: f64,
-    /// DBSCAN ε [m] and minPts used.
+    /// DBSCAN ε \[m\] and minPts used.
     pub neighbour_radius_m: f64,
     pub min_points: usize,
 }
@@ -418,7 +418,7 @@ impl Summary {
         serde_json::to_string_pretty(self).expect("a Summary always serialises")
     }
 
-    /// One CSV line (no newline) under [`CSV_HEADER`] at simulated time `time` [s]; an unset
+    /// One CSV line (no newline) under [`CSV_HEADER`] at simulated time `time` \[s\]; an unset
     /// value is an empty field. Floats in shortest round-trip form.
     pub fn csv_row(&self, time: f64) -> String {
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
@@ -448,7 +448,7 @@ pub struct Analysis {
     pub clustering: Clustering,
 }
 
-/// Σ E_bond over `bonds` (normalised or not) with the model's pair law (eqs 68, 69) [J].
+/// Σ E_bond over `bonds` (normalised or not) with the model's pair law (eqs 68, 69) \[J\].
 pub fn total_bond_energy(particles: &Particles, bonds: &[(u32, u32)], model: &BondModel) -> f64 {
     bonds
         .iter()
@@ -458,7 +458,7 @@ pub fn total_bond_energy(particles: &Particles, bonds: &[(u32, u32)], model: &Bo
         .sum()
 }
 
-/// Σ wall pull-off force over the wall contacts (eq 66 dry, eq 59 wet) [N].
+/// Σ wall pull-off force over the wall contacts (eq 66 dry, eq 59 wet) \[N\].
 pub fn total_adhesive_force(
     particles: &Particles,
     wall_contacts: &[u32],

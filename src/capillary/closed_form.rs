@@ -6,9 +6,9 @@
 //!   R = 2 R1 R2 / (R1 + R2) (not the reduced radius R*). See [`capillary_radius`].
 //! - `radius` of a sphere–plate bridge is the sphere's own radius R_i; eq 59
 //!   (4π R_i γ cos θ) is then the limit of eq 60 with the wall's capillary radius 2 R_i.
-//! - `separation` H is the gap between the two solid surfaces [m], `volume` V [m³],
-//!   `contact_angle` θ the effective angle (θ_i + θ_j)/2 [rad], `surface_tension` γ [N/m].
-//! - Forces are returned as the magnitude of the attraction [N] (≥ 0); the thesis prints
+//! - `separation` H is the gap between the two solid surfaces \[m\], `volume` V \[m³\],
+//!   `contact_angle` θ the effective angle (θ_i + θ_j)/2 \[rad\], `surface_tension` γ [N/m].
+//! - Forces are returned as the magnitude of the attraction \[N\] (≥ 0); the thesis prints
 //!   them with a minus sign.
 
 use crate::error::InputError;
@@ -30,7 +30,7 @@ pub fn immersion_height_sphere_sphere(radius: f64, volume: f64, separation: f64)
     volume / (PI * radius * (h + (h * h + 2.0 * volume / (PI * radius)).sqrt()))
 }
 
-/// Half-filling angle of a sphere–sphere bridge [rad], eq 44:
+/// Half-filling angle of a sphere–sphere bridge \[rad\], eq 44:
 /// α² = (H/R)(−1 + √(1 + 2V/(πRH²))) = 2d/R. At H = 0 this is (2V*/π)^{1/4}.
 pub fn filling_angle_sphere_sphere(radius: f64, volume: f64, separation: f64) -> f64 {
     (2.0 * immersion_height_sphere_sphere(radius, volume, separation) / radius).sqrt()
@@ -64,7 +64,7 @@ pub fn immersion_height_sphere_plate(radius: f64, volume: f64, separation: f64) 
     q / (h + (h * h + q).sqrt())
 }
 
-/// Half-filling angle of a sphere–plate bridge [rad], eq 35 as printed:
+/// Half-filling angle of a sphere–plate bridge \[rad\], eq 35 as printed:
 /// α² = (2H/R)(−1 + √(1 + 2V/(πRH²))) = 4V / (πR² (H + √(H² + 2V/(πR)))).
 ///
 /// As printed, eq 35 is not the geometric companion of eq 34 (that would be α² = 2d/R,
@@ -103,7 +103,7 @@ pub fn contact_force(capillary_radius: f64, contact_angle: f64, surface_tension:
 /// eq 52: S_c/R = (1 + θ/4 (ρ + 1)) (V*^{1/3} + (ρ/2 − 2/5) V*^{2/3}),
 /// with R the capillary radius (eq 45; 2 R_i for the wall), V* = V/R³ and
 /// ρ = R2/R1 = R_small/R_large (0 for the wall), as in the thesis's Appendix A.2/A.3.
-/// Returns the full surface separation S_c [m] (the printed "2H*" times R).
+/// Returns the full surface separation S_c \[m\] (the printed "2H*" times R).
 pub fn willett_rupture_unequal(
     capillary_radius: f64,
     volume: f64,
@@ -117,20 +117,20 @@ pub fn willett_rupture_unequal(
 }
 
 /// Rupture distance of Willett et al. (2000) for equal spheres, eq 53:
-/// S_c/R = (1 + θ/2)(V*^{1/3} + 0.1 V*^{2/3}) [m], conventions as [`willett_rupture_unequal`].
+/// S_c/R = (1 + θ/2)(V*^{1/3} + 0.1 V*^{2/3}) \[m\], conventions as [`willett_rupture_unequal`].
 pub fn willett_rupture_equal(capillary_radius: f64, volume: f64, contact_angle: f64) -> f64 {
     let v = volume / capillary_radius.powi(3);
     (1.0 + 0.5 * contact_angle) * (v.cbrt() + 0.1 * v.powf(2.0 / 3.0)) * capillary_radius
 }
 
-/// Rupture distance of Lian et al. (1993), eq 51: S_c/R = (1 + θ/2) V*^{1/3} [m].
+/// Rupture distance of Lian et al. (1993), eq 51: S_c/R = (1 + θ/2) V*^{1/3} \[m\].
 pub fn lian_rupture(capillary_radius: f64, volume: f64, contact_angle: f64) -> f64 {
     let v = volume / capillary_radius.powi(3);
     (1.0 + 0.5 * contact_angle) * v.cbrt() * capillary_radius
 }
 
 /// Liquid-film thickness at which a particle's surface liquid first touches another
-/// surface, eqs 47–50: δ_f = r((1 + α_s)^{1/3} − 1) [m], with α_s the surface liquid
+/// surface, eqs 47–50: δ_f = r((1 + α_s)^{1/3} − 1) \[m\], with α_s the surface liquid
 /// content as a fraction of particle volume. A pair's formation distance is the sum.
 pub fn formation_distance(radius: f64, liquid_content: f64) -> f64 {
     radius * ((1.0 + liquid_content).cbrt() - 1.0)
@@ -150,7 +150,7 @@ fn checked(law: &str, quantity: &str, value: f64, range: &str) -> Result<f64, In
 
 /// Rabinovich's force (eq 43 between spheres with capillary radius R = `radius` of eq 45,
 /// eq 33 on a plate with `radius` the sphere's) with its validity checked: separation
-/// finite and ≥ 0, half-filling angle α in (0, π/2). Returns (force [N], α [rad]).
+/// finite and ≥ 0, half-filling angle α in (0, π/2). Returns (force \[N\], α \[rad\]).
 pub fn rabinovich_checked(
     radius: f64,
     plate: bool,

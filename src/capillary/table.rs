@@ -58,7 +58,7 @@ pub struct TableGrid {
     pub ln_volume: Vec<f64>,
     /// S/S_c nodes in [0, 1].
     pub separation_fraction: Vec<f64>,
-    /// Contact-angle nodes [rad].
+    /// Contact-angle nodes \[rad\].
     pub contact_angle: Vec<f64>,
     /// Size-ratio nodes κ = R_small/R_large in [0, 1] (0: plate).
     pub size_ratio: Vec<f64>,
@@ -432,8 +432,8 @@ impl CapillaryTable {
         theta.clamp(g[0], g[g.len() - 1])
     }
 
-    /// Rupture distance [m] of a bridge of `volume` between sphere r1 and sphere r2 (or a
-    /// plate for `None`), contact angle θ [rad].
+    /// Rupture distance \[m\] of a bridge of `volume` between sphere r1 and sphere r2 (or a
+    /// plate for `None`), contact angle θ \[rad\].
     pub fn rupture_distance(
         &self,
         r1: f64,
@@ -471,8 +471,8 @@ impl CapillaryTable {
                 .is_finite()
     }
 
-    /// Attractive capillary force [N] (≥ 0 for wetting angles) at surface separation
-    /// `separation` [m]; the contact value for separation ≤ 0, zero beyond rupture.
+    /// Attractive capillary force \[N\] (≥ 0 for wetting angles) at surface separation
+    /// `separation` \[m\]; the contact value for separation ≤ 0, zero beyond rupture.
     /// Same arguments as the closed forms, so it can replace Rabinovich in a DEM pair loop.
     pub fn force(
         &self,

@@ -119,17 +119,17 @@ impl Default for SolverOptions {
 /// The solids and the liquid of one bridge (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BridgeSpec {
-    /// Radius of sphere 1 [m].
+    /// Radius of sphere 1 \[m\].
     pub r1: f64,
-    /// Radius of sphere 2 [m], or `None` for a flat plate.
+    /// Radius of sphere 2 \[m\], or `None` for a flat plate.
     pub r2: Option<f64>,
-    /// Liquid volume [m³].
+    /// Liquid volume \[m³\].
     pub volume: f64,
-    /// Gap between the solid surfaces [m]; small negative values are an overlap.
+    /// Gap between the solid surfaces \[m\]; small negative values are an overlap.
     pub separation: f64,
-    /// Contact angle on sphere 1 [rad].
+    /// Contact angle on sphere 1 \[rad\].
     pub contact_angle_1: f64,
-    /// Contact angle on sphere 2 or the plate [rad].
+    /// Contact angle on sphere 2 or the plate \[rad\].
     pub contact_angle_2: f64,
     /// Surface tension γ [N/m].
     pub surface_tension: f64,
@@ -240,27 +240,27 @@ pub enum BridgeError {
 /// An exact bridge (SI units, forces attractive-positive).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Bridge {
-    /// Gorge-method force 2πγ y0 − π y0² Δp [N].
+    /// Gorge-method force 2πγ y0 − π y0² Δp \[N\].
     pub force: f64,
-    /// Contact-line force on sphere 1 [N]; equal to `force` up to the integration error.
+    /// Contact-line force on sphere 1 \[N\]; equal to `force` up to the integration error.
     pub force_contact_line: f64,
-    /// Contact-line force on the second solid [N].
+    /// Contact-line force on the second solid \[N\].
     pub force_contact_line_2: f64,
-    /// Pressure difference p_in − p_out [Pa] (negative: suction).
+    /// Pressure difference p_in − p_out \[Pa\] (negative: suction).
     pub pressure: f64,
-    /// Neck radius [m].
+    /// Neck radius \[m\].
     pub neck_radius: f64,
-    /// Half-filling angle on sphere 1 [rad].
+    /// Half-filling angle on sphere 1 \[rad\].
     pub filling_angle_1: f64,
-    /// Half-filling angle on sphere 2 [rad] (`None` for a plate).
+    /// Half-filling angle on sphere 2 \[rad\] (`None` for a plate).
     pub filling_angle_2: Option<f64>,
-    /// Wetted radius on the plate [m] (`None` for a sphere).
+    /// Wetted radius on the plate \[m\] (`None` for a sphere).
     pub plate_contact_radius: Option<f64>,
-    /// Volume enclosed by the computed meniscus [m³].
+    /// Volume enclosed by the computed meniscus \[m³\].
     pub volume_enclosed: f64,
-    /// Separation of the computed bridge [m].
+    /// Separation of the computed bridge \[m\].
     pub separation: f64,
-    /// Axial distance from the neck plane to the contact line on sphere 1 and on solid 2 [m].
+    /// Axial distance from the neck plane to the contact line on sphere 1 and on solid 2 \[m\].
     pub contact_offsets: [f64; 2],
     /// Number of ODE shots the solve took.
     pub shots: usize,
@@ -273,11 +273,11 @@ pub struct Bridge {
 /// The fold of the constant-volume family.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Rupture {
-    /// Rupture distance [m]: the largest separation with a bridge.
+    /// Rupture distance \[m\]: the largest separation with a bridge.
     pub distance: f64,
-    /// Neck radius at the fold [m].
+    /// Neck radius at the fold \[m\].
     pub neck_radius: f64,
-    /// Gorge force at the fold [N].
+    /// Gorge force at the fold \[N\].
     pub force: f64,
     pub shots: usize,
 }
@@ -1214,7 +1214,7 @@ pub fn rupture(spec: &BridgeSpec, opts: SolverOptions) -> Result<Rupture, Bridge
     }
 }
 
-/// Points (x, y) [m] of the meniscus meridian of a solved bridge, from the contact line on
+/// Points (x, y) \[m\] of the meniscus meridian of a solved bridge, from the contact line on
 /// sphere 1 (x < 0, neck at x = 0) to the contact line on solid 2.
 pub fn profile(
     spec: &BridgeSpec,

@@ -25,7 +25,7 @@ pub struct Args {
     /// dry or wet laws for the adhesive force and bond energies (default: the dump's `model`).
     #[arg(long)]
     pub model: Option<String>,
-    /// DBSCAN neighbour radius [m].
+    /// DBSCAN neighbour radius \[m\].
     #[arg(long, default_value_t = THESIS_NEIGHBOUR_RADIUS, allow_hyphen_values = true)]
     pub neighbour_radius: f64,
     /// DBSCAN minimum points, the point itself included.

@@ -33,10 +33,10 @@ pub enum BridgeCommand {
 /// The two solids.
 #[derive(Debug, ClapArgs)]
 pub struct Pair {
-    /// Radius of sphere 1 [m].
+    /// Radius of sphere 1 \[m\].
     #[arg(long)]
     pub r1: f64,
-    /// Radius of sphere 2 [m].
+    /// Radius of sphere 2 \[m\].
     #[arg(long, conflicts_with = "wall", required_unless_present = "wall")]
     pub r2: Option<f64>,
     /// Sphere 1 against a flat wall.
@@ -98,13 +98,13 @@ pub struct Solver {
 pub struct ForceArgs {
     #[command(flatten)]
     pub pair: Pair,
-    /// Liquid volume [m³].
+    /// Liquid volume \[m³\].
     #[arg(long)]
     pub volume: f64,
-    /// Surface separation [m].
+    /// Surface separation \[m\].
     #[arg(long)]
     pub separation: f64,
-    /// Contact angle [degrees].
+    /// Contact angle \[degrees\].
     #[arg(long)]
     pub contact_angle: f64,
     /// Surface tension [N/m].
@@ -123,10 +123,10 @@ pub struct ForceArgs {
 pub struct RuptureArgs {
     #[command(flatten)]
     pub pair: Pair,
-    /// Liquid volume [m³].
+    /// Liquid volume \[m³\].
     #[arg(long)]
     pub volume: f64,
-    /// Contact angle [degrees].
+    /// Contact angle \[degrees\].
     #[arg(long)]
     pub contact_angle: f64,
     #[arg(long, value_enum, default_value = "young-laplace")]

@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! `capdem crosscheck lammps two-body|impact`: the same scenes in capdem and in LAMMPS
 //! (issue 15; LAMMPS loaded at run time, see `scripts/ensure-lammps.sh`).
 

@@ -41,13 +41,13 @@ pub enum Study {
         /// Impact speed [m/s].
         #[arg(long, default_value_t = 3.0)]
         velocity: f64,
-        /// Initial gap between the wall and the lowest sphere [m] (as `capdem impact`).
+        /// Initial gap between the wall and the lowest sphere \[m\] (as `capdem impact`).
         #[arg(long, default_value_t = 1e-6)]
         gap: f64,
-        /// Reference (smallest) time step [ns].
+        /// Reference (smallest) time step \[ns\].
         #[arg(long, default_value_t = 0.1)]
         reference_dt: f64,
-        /// Ladder of time steps [ns], run in order until the first unstable one.
+        /// Ladder of time steps \[ns\], run in order until the first unstable one.
         #[arg(
             long,
             value_delimiter = ',',

@@ -29,7 +29,7 @@ pub struct Args {
     /// Impact speed toward the wall [m/s].
     #[arg(long, default_value_t = 2.0)]
     pub speed: f64,
-    /// Time step [s].
+    /// Time step \[s\].
     #[arg(long, default_value_t = 1e-10)]
     pub dt: f64,
     /// Steps to run.

@@ -29,10 +29,10 @@ pub struct Args {
     /// Solid volume fraction of the insertion sphere, (0, 0.35] (default the scene's: 0.30).
     #[arg(long)]
     pub insertion_packing: Option<f64>,
-    /// Time step [s]; default 1/50 of the eq-61 contact time of the smallest pair at 1 m/s.
+    /// Time step \[s\]; default 1/50 of the eq-61 contact time of the smallest pair at 1 m/s.
     #[arg(long)]
     pub time_step: Option<f64>,
-    /// Cap on each stage's simulated time [s] (default the scene's: 0.02).
+    /// Cap on each stage's simulated time \[s\] (default the scene's: 0.02).
     #[arg(long)]
     pub max_stage_time: Option<f64>,
     /// Characterisation JSON (default: OUTPUT with `.json` appended).

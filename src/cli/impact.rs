@@ -33,7 +33,7 @@ pub struct Args {
     /// Output directory.
     #[arg(long)]
     pub output: PathBuf,
-    /// Time step [s]. Default: dry, 1/50 of the eq-61 Hertz contact time of the smallest
+    /// Time step \[s\]. Default: dry, 1/50 of the eq-61 Hertz contact time of the smallest
     /// particle on the wall at V (and of two smallest at 2V); wet, also at most half the
     /// engine's stability estimate (the viscous bridge term limits it).
     #[arg(long, allow_hyphen_values = true)]
@@ -49,10 +49,10 @@ pub struct Args {
     /// scene's, 1e-10). With --resume the checkpoint's tolerance is used.
     #[arg(long)]
     pub cg_tolerance: Option<f64>,
-    /// Initial gap between wall and agglomerate [m] (default the scene's, 1 µm).
+    /// Initial gap between wall and agglomerate \[m\] (default the scene's, 1 µm).
     #[arg(long, allow_hyphen_values = true)]
     pub gap: Option<f64>,
-    /// Cap on simulated time [s] (default 12 (gap + R)/V, R the equivalent radius).
+    /// Cap on simulated time \[s\] (default 12 (gap + R)/V, R the equivalent radius).
     #[arg(long, allow_hyphen_values = true)]
     pub max_time: Option<f64>,
     /// Samples (every 0.5 µs) between dumps (default the scene's, 20).
@@ -84,7 +84,7 @@ pub struct Args {
 /// cap 2.35 ms at dt 0.67 ns); 1e8 leaves a factor 28.
 pub const MAX_STEPS: f64 = 1e8;
 
-/// Default bound on the projected output [GB]. Basis: a 4000-particle dump pair (text + VTK)
+/// Default bound on the projected output \[GB\]. Basis: a 4000-particle dump pair (text + VTK)
 /// is about 2 MB and that largest grid case would write about 240 of them (0.5 GB) at the
 /// default --dump-every; 20 GB leaves a factor 40.
 pub const MAX_OUTPUT_GB: f64 = 20.0;

@@ -27,7 +27,7 @@ pub struct Args {
     /// Wet agglomerate file to write.
     #[arg(long)]
     pub output: PathBuf,
-    /// Time step [s]; default half the engine's stability estimate (viscous term).
+    /// Time step \[s\]; default half the engine's stability estimate (viscous term).
     #[arg(long, allow_hyphen_values = true)]
     pub time_step: Option<f64>,
     /// Liquid viscosity [Pa·s] (default: the scene's; Table 3:1's 100 mPa·s, as printed;
@@ -40,7 +40,7 @@ pub struct Args {
     /// the default.
     #[arg(long, value_parser = crate::cli::impact::parse_integration)]
     pub viscous_integration: Option<crate::engine::ViscousIntegration>,
-    /// Cap on simulated time [s] (default the scene's: 5e-3).
+    /// Cap on simulated time \[s\] (default the scene's: 5e-3).
     #[arg(long)]
     pub max_time: Option<f64>,
     /// Characterisation JSON (default: OUTPUT with `.json` appended).

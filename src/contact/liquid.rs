@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! Pendular liquid bridge at constant volume (thesis 2.2, 3.3.2) and Nase viscous lubrication.
 
 use super::{

@@ -40,19 +40,19 @@ use serde::{Deserialize, Serialize};
 pub struct Kinematics {
     /// Unit normal from body i to body j (for the wall: minus the wall normal).
     pub normal: Vec3,
-    /// Overlap δ = r_i + r_j − |x_j − x_i| (wall: r_i − distance to the plane) [m].
+    /// Overlap δ = r_i + r_j − |x_j − x_i| (wall: r_i − distance to the plane) \[m\].
     pub overlap: f64,
     /// Velocity of i's contact point relative to j's [m/s].
     pub relative_velocity: Vec3,
     /// ω_i − ω_j (wall: ω_i) [rad/s].
     pub relative_angular_velocity: Vec3,
-    /// R* [m] and m* [kg] (wall: R_i, m_i).
+    /// R* \[m\] and m* \[kg\] (wall: R_i, m_i).
     pub reduced_radius: f64,
     pub reduced_mass: f64,
-    /// Radii of the two bodies; `radius_j` is `None` for the wall [m].
+    /// Radii of the two bodies; `radius_j` is `None` for the wall \[m\].
     pub radius_i: f64,
     pub radius_j: Option<f64>,
-    /// Time step over which history (tangential spring) advances; 0 while only evaluating [s].
+    /// Time step over which history (tangential spring) advances; 0 while only evaluating \[s\].
     pub dt: f64,
 }
 
@@ -67,7 +67,7 @@ impl Kinematics {
         self.relative_velocity - self.normal_velocity() * self.normal
     }
 
-    /// Gap between the surfaces, H = −δ [m].
+    /// Gap between the surfaces, H = −δ \[m\].
     pub fn gap(&self) -> f64 {
         -self.overlap
     }
@@ -76,12 +76,12 @@ impl Kinematics {
 /// Liquid held in one bridge, and what each body gave to it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Bridge {
-    /// Bridge volume V = from_i + from_j [m³].
+    /// Bridge volume V = from_i + from_j \[m³\].
     pub volume: f64,
-    /// Liquid given by body i and by body j (0 for the wall) [m³]; returned at rupture.
+    /// Liquid given by body i and by body j (0 for the wall) \[m³\]; returned at rupture.
     pub from_i: f64,
     pub from_j: f64,
-    /// Willett rupture separation S_c (eqs 52/53) fixed at formation [m].
+    /// Willett rupture separation S_c (eqs 52/53) fixed at formation \[m\].
     pub rupture_distance: f64,
 }
 
@@ -89,11 +89,11 @@ pub struct Bridge {
 /// bodies neither touch, nor stay attached, nor share a bridge.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ContactHistory {
-    /// Tangential spring displacement ξ, in the tangent plane [m].
+    /// Tangential spring displacement ξ, in the tangent plane \[m\].
     pub tangential_spring: Vec3,
     /// The normal model is engaged: touching (Hertz) or attached, possibly necking (JKR).
     pub attached: bool,
-    /// Last JKR contact radius, a warm start for the next solve [m].
+    /// Last JKR contact radius, a warm start for the next solve \[m\].
     pub contact_radius: f64,
     /// Liquid bridge, if one exists.
     pub bridge: Option<Bridge>,
@@ -108,13 +108,13 @@ impl ContactHistory {
 /// The normal sub-model's state at this instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalState {
-    /// Normal force, elastic plus damping, positive repulsive [N].
+    /// Normal force, elastic plus damping, positive repulsive \[N\].
     pub force: f64,
-    /// Elastic part alone [N].
+    /// Elastic part alone \[N\].
     pub elastic_force: f64,
-    /// Contact radius a [m] (Hertz √(R*δ); JKR from its δ(a)).
+    /// Contact radius a \[m\] (Hertz √(R*δ); JKR from its δ(a)).
     pub contact_radius: f64,
-    /// Normal force that the Coulomb and rolling limits scale with [N] (≥ 0).
+    /// Normal force that the Coulomb and rolling limits scale with \[N\] (≥ 0).
     pub limit_force: f64,
     /// Tangent stiffness dF/dδ [N/m] and damping coefficient γ_n [kg/s], for dt estimates.
     pub stiffness: f64,
@@ -126,9 +126,9 @@ pub struct NormalState {
 
 /// Everything a law needs to move liquid between bodies and bridges.
 pub struct LiquidAccount<'a> {
-    /// Free liquid of every particle [m³].
+    /// Free liquid of every particle \[m³\].
     pub free: &'a mut [f64],
-    /// Liquid each particle gives to one bridge (16 % of its initial surface liquid) [m³].
+    /// Liquid each particle gives to one bridge (16 % of its initial surface liquid) \[m³\].
     pub share: &'a [f64],
     pub i: usize,
     /// `None` for the wall (which holds and gives no liquid).
@@ -157,11 +157,11 @@ pub trait NormalModel: SubModel {
         p: &PairMaterial,
         history: &mut ContactHistory,
     ) -> Option<NormalState>;
-    /// Largest gap at which an engaged contact can still act [m].
+    /// Largest gap at which an engaged contact can still act \[m\].
     fn range(&self, p: &PairMaterial, reduced_radius: f64) -> f64;
 }
 
-/// Tangential (sliding) sub-model: force on i [N].
+/// Tangential (sliding) sub-model: force on i \[N\].
 pub trait TangentialModel: SubModel {
     /// Whether it exerts a force at all (false: the law is frictionless).
     const ACTIVE: bool;
@@ -187,11 +187,11 @@ pub trait RollingModel: SubModel {
 pub trait BridgeModel: SubModel {
     /// Whether a bridge acts across a gap (true: the law is wet).
     const BEYOND_CONTACT: bool;
-    /// An upper bound of the rupture distance [m] of a bridge of at most `volume` [m³], contact
-    /// angle at most `contact_angle` [rad], between bodies of radius at least `min_radius`
+    /// An upper bound of the rupture distance \[m\] of a bridge of at most `volume` \[m³\], contact
+    /// angle at most `contact_angle` \[rad\], between bodies of radius at least `min_radius`
     /// (any pair or the wall); 0 without bridges. The neighbour range must cover it.
     fn range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64;
-    /// Rupture distance [m] it gives a bridge of `volume` between bodies of radii `r_i` and
+    /// Rupture distance \[m\] it gives a bridge of `volume` between bodies of radii `r_i` and
     /// `r_j` (`None`: the wall); `None` without bridges.
     fn rupture(&self, r_i: f64, r_j: Option<f64>, volume: f64, contact_angle: f64) -> Option<f64>;
     /// Whether [`BridgeModel::update`] may change `history` or the liquid at surface gap
@@ -206,7 +206,7 @@ pub trait BridgeModel: SubModel {
         history: &mut ContactHistory,
         account: &mut LiquidAccount,
     );
-    /// Attractive capillary force magnitude of the current bridge [N] (≥ 0; 0 without one).
+    /// Attractive capillary force magnitude of the current bridge \[N\] (≥ 0; 0 without one).
     fn capillary(
         &self,
         k: &Kinematics,
@@ -220,7 +220,7 @@ pub trait BridgeModel: SubModel {
 pub trait ViscousModel: SubModel {
     /// Whether it exerts a force at all (false: no viscous force).
     const ACTIVE: bool;
-    /// Returns (normal force, positive repulsive [N]; tangential force on i [N]).
+    /// Returns (normal force, positive repulsive \[N\]; tangential force on i \[N\]).
     fn viscous(&self, k: &Kinematics, liquid: &Liquid) -> (f64, Vec3);
     /// Damping coefficient c [kg/s] of the normal part at the current gap, for dt estimates.
     fn normal_damping(&self, k: &Kinematics, liquid: &Liquid) -> f64;
@@ -233,9 +233,9 @@ pub trait ViscousModel: SubModel {
 /// Force and torques of one pair on body i.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PairForce {
-    /// Total force on i [N] (−this on j).
+    /// Total force on i \[N\] (−this on j).
     pub force: Vec3,
-    /// Tangential part of `force`, applied at the contact point (torque lever arms) [N].
+    /// Tangential part of `force`, applied at the contact point (torque lever arms) \[N\].
     pub tangential: Vec3,
     /// Rolling-resistance torque on i [N·m] (−this on j).
     pub rolling_torque: Vec3,
@@ -293,12 +293,12 @@ pub trait PairLaw: Sync {
         liquid: &Liquid,
         history: &mut ContactHistory,
     ) -> PairForce;
-    /// Largest gap of an engaged dry contact (JKR necking) [m]; bridges are ranged separately.
+    /// Largest gap of an engaged dry contact (JKR necking) \[m\]; bridges are ranged separately.
     fn dry_range(&self, p: &PairMaterial, reduced_radius: f64) -> f64;
-    /// [`BridgeModel::range`] of its bridge model (0 for a dry law) [m].
+    /// [`BridgeModel::range`] of its bridge model (0 for a dry law) \[m\].
     fn bridge_range(&self, volume: f64, contact_angle: f64, min_radius: f64) -> f64;
     /// Rupture distance its bridge model gives a bridge of `volume` between bodies of radii
-    /// `r_i` and `r_j` (`None`: the wall) [m]; `None` for a dry law.
+    /// `r_i` and `r_j` (`None`: the wall) \[m\]; `None` for a dry law.
     fn rupture_distance(
         &self,
         r_i: f64,

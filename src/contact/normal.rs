@@ -83,17 +83,17 @@ impl JkrGeometry {
         }
     }
 
-    /// F_c = (3/2) π W R* [N] (eq 14).
+    /// F_c = (3/2) π W R* \[N\] (eq 14).
     pub fn pull_off_force(&self) -> f64 {
         1.5 * PI * self.surface_energy * self.reduced_radius
     }
 
-    /// a0 = (9πWR*²/(2E*))^{1/3} [m] (eq 15).
+    /// a0 = (9πWR*²/(2E*))^{1/3} \[m\] (eq 15).
     pub fn equilibrium_radius(&self) -> f64 {
         (9.0 * PI * self.surface_energy * self.reduced_radius.powi(2) / (2.0 * self.e_star)).cbrt()
     }
 
-    /// δ_c = −(3/4)(π²W²R*/E*²)^{1/3} [m] (≤ 0).
+    /// δ_c = −(3/4)(π²W²R*/E*²)^{1/3} \[m\] (≤ 0).
     pub fn critical_overlap(&self) -> f64 {
         -0.75
             * (PI * PI * self.surface_energy.powi(2) * self.reduced_radius / self.e_star.powi(2))
@@ -105,18 +105,18 @@ impl JkrGeometry {
         (2.0 * PI * self.surface_energy / self.e_star).sqrt()
     }
 
-    /// δ(a) = a²/R* − √(2πWa/E*) [m].
+    /// δ(a) = a²/R* − √(2πWa/E*) \[m\].
     pub fn overlap(&self, a: f64) -> f64 {
         a * a / self.reduced_radius - self.adhesion_coefficient() * a.sqrt()
     }
 
-    /// F(a) = 4E*a³/(3R*) − √(8πWE*a³) [N], positive repulsive.
+    /// F(a) = 4E*a³/(3R*) − √(8πWE*a³) \[N\], positive repulsive.
     pub fn force(&self, a: f64) -> f64 {
         4.0 * self.e_star * a.powi(3) / (3.0 * self.reduced_radius)
             - (8.0 * PI * self.surface_energy * self.e_star * a.powi(3)).sqrt()
     }
 
-    /// Contact radius at the critical break, a_c = (c R*/4)^{2/3} = a0/6^{2/3} [m].
+    /// Contact radius at the critical break, a_c = (c R*/4)^{2/3} = a0/6^{2/3} \[m\].
     pub fn critical_radius(&self) -> f64 {
         (self.adhesion_coefficient() * self.reduced_radius / 4.0).powf(2.0 / 3.0)
     }
@@ -130,7 +130,7 @@ impl JkrGeometry {
 
     /// Stable-branch contact radius of overlap δ ≥ δ_c: solves x⁴/R* − c x − δ = 0 for
     /// x = √a ≥ √a_c by Newton from the right (the function is convex and increasing
-    /// there, so the iteration decreases monotonically); `guess` is a warm start [m].
+    /// there, so the iteration decreases monotonically); `guess` is a warm start \[m\].
     pub fn contact_radius(&self, overlap: f64, guess: f64) -> f64 {
         let c = self.adhesion_coefficient();
         self.contact_radius_from(overlap, guess, c, None)
@@ -209,20 +209,20 @@ impl Default for Jkr {
 }
 
 impl JkrGeometry {
-    /// Contact radius of maximum tension, a = a0/4^{1/3}, where F(a) = −F_c (dF/da = 0) [m].
+    /// Contact radius of maximum tension, a = a0/4^{1/3}, where F(a) = −F_c (dF/da = 0) \[m\].
     pub fn max_tension_radius(&self) -> f64 {
         self.equilibrium_radius() / 4f64.cbrt()
     }
 
     /// Overlap of maximum tension δ(a0/4^{1/3}) = (a0²/R*)(4^{-2/3} − (2/3)4^{-1/6})
-    /// ≈ −0.132 a0²/R* [m], between δ_c ≈ −0.275 a0²/R* and 0.
+    /// ≈ −0.132 a0²/R* \[m\], between δ_c ≈ −0.275 a0²/R* and 0.
     pub fn max_tension_overlap(&self) -> f64 {
         self.overlap(self.max_tension_radius())
     }
 }
 
 impl Jkr {
-    /// The overlap below which an attached contact breaks (≤ 0) [m].
+    /// The overlap below which an attached contact breaks (≤ 0) \[m\].
     pub fn break_overlap(&self, jkr: &JkrGeometry) -> f64 {
         match self.jkr_break {
             JkrBreak::CriticalOverlap => jkr.critical_overlap(),

@@ -8,7 +8,7 @@
 //! between steps). The impact of hundreds of particles is chaotic: trajectories of runs that
 //! differ by round-off part after a few collisions. The error that any dt must be compared
 //! with is therefore not zero but the spread of the reference itself, measured by a twin
-//! reference run whose initial velocities differ by 1 part in 10⁹ ([`noise_floor`]).
+//! reference run whose initial velocities differ by 1 part in 10⁹ ([`Ladder::noise_floor`]).
 //!
 //! Unstable: the engine reports a blow-up (non-finite state or a particle faster than its
 //! runaway speed), or the kinetic energy exceeds 1.05 times the incident one (no bond
@@ -58,7 +58,7 @@ pub struct Observables {
 }
 
 /// Observables of `sim` with `initial` the normalised initial bonds and `ke0` the incident
-/// kinetic energy [J].
+/// kinetic energy \[J\].
 pub fn observe(sim: &Simulation, initial: &[(u32, u32)], ke0: f64) -> Observables {
     let (bonds, wall) = bonds_and_wall_contacts(sim);
     let n = sim.particles.len();
@@ -86,13 +86,13 @@ pub struct ImpactRun {
     /// Largest kinetic energy / incident over the run.
     pub max_kinetic_fraction: f64,
     pub steps: u64,
-    /// Wall-clock time of the stepping [s].
+    /// Wall-clock time of the stepping \[s\].
     pub wall_time: f64,
 }
 
 /// Runs `sim` (set up at t = 0 with time step `sim.time_step()`) to `end_time`, sampling the
 /// kinetic energy `samples` + 1 times. `initial` are the initial bonds, `ke0` the incident
-/// kinetic energy [J].
+/// kinetic energy \[J\].
 pub fn run_impact(
     mut sim: Simulation,
     initial: &[(u32, u32)],
@@ -234,7 +234,7 @@ pub struct Ladder {
     pub label: String,
     pub particles: usize,
     pub initial_bonds: usize,
-    /// Incident kinetic energy [J] and Σ E_bond of the initial bonds (eqs 68, 69) [J].
+    /// Incident kinetic energy \[J\] and Σ E_bond of the initial bonds (eqs 68, 69) \[J\].
     pub incident_energy: f64,
     pub bond_energy: f64,
     /// The smallest-dt run and its perturbed twin (the chaotic noise floor).
@@ -242,12 +242,12 @@ pub struct Ladder {
     pub twin: ImpactRun,
     /// Runs at the larger dts (the first unstable one last, if any).
     pub runs: Vec<ImpactRun>,
-    /// The engine's stable-dt estimate at the start [s].
+    /// The engine's stable-dt estimate at the start \[s\].
     pub engine_estimate: f64,
     /// Viscous bound of the bonded packing, 2/λ_max(M⁻¹C), and the smallest two-body 2m*/c
-    /// over its bonds (wet; None for dry) [s].
+    /// over its bonds (wet; None for dry) \[s\].
     pub packing_bound: Option<(f64, f64)>,
-    /// Simulated time of every run [s].
+    /// Simulated time of every run \[s\].
     pub end_time: f64,
 }
 
@@ -261,7 +261,7 @@ impl Ladder {
     pub fn noise_floor(&self) -> ImpactErrors {
         impact_errors(&self.twin, &self.reference)
     }
-    /// Largest dt whose errors stay below `tolerance` (with every smaller dt) [s].
+    /// Largest dt whose errors stay below `tolerance` (with every smaller dt) \[s\].
     pub fn largest_accurate_dt(&self, tolerance: f64) -> Option<f64> {
         let mut best = None;
         for (r, e) in self.runs.iter().zip(self.errors()) {
@@ -279,11 +279,11 @@ impl Ladder {
 #[derive(Debug, Clone)]
 pub struct LadderSettings {
     pub velocity: f64,
-    /// Gap between the wall and the lowest sphere at t = 0 [m].
+    /// Gap between the wall and the lowest sphere at t = 0 \[m\].
     pub gap: f64,
-    /// Smallest dt (the reference and its twin) [s].
+    /// Smallest dt (the reference and its twin) \[s\].
     pub reference_dt: f64,
-    /// The ladder, run in order until the first unstable dt [s].
+    /// The ladder, run in order until the first unstable dt \[s\].
     pub dts: Vec<f64>,
     /// Simulated time in units of (gap + R)/V.
     pub horizon: f64,
@@ -292,7 +292,7 @@ pub struct LadderSettings {
 }
 
 /// Simulated time of the study for `agg`: `horizon` (gap + R)/V, R the equivalent radius,
-/// rounded up to a multiple of 100 ns so that every ladder step divides it [s].
+/// rounded up to a multiple of 100 ns so that every ladder step divides it \[s\].
 pub fn end_time(agg: &AgglomerateFile, s: &LadderSettings) -> f64 {
     let radius = equivalent_radius(&agg.state.particles);
     let t = s.horizon * (s.gap + radius) / s.velocity;
@@ -350,7 +350,7 @@ pub fn study_agglomerate(
     })
 }
 
-/// Stability bound of the explicit viscous dampers of a bonded packing [s]: 2/λ_max of
+/// Stability bound of the explicit viscous dampers of a bonded packing \[s\]: 2/λ_max of
 /// M⁻¹C, with C = Σ_bonds c_ij (e_i − e_j)(e_i − e_j)ᵀ ⊗ n_ij n_ijᵀ the normal lubrication
 /// damping (eq 55 at H_min: c = 6πμR*²/H_min, H_min = ratio·R*) of every bond in contact and M
 /// the particle masses. λ_max by power iteration on the symmetric M^{-1/2} C M^{-1/2}. For

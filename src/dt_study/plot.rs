@@ -1,3 +1,4 @@
+#![allow(missing_docs)]
 //! Log–log line charts (SVG, plotters) for the time-step study.
 
 use plotters::prelude::*;

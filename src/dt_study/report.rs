@@ -3,7 +3,7 @@
 use super::plot::{Series, loglog_svg};
 use super::two_body::{CaseResult, Geometry, Model, Outcome, run};
 
-/// The time steps the tables show errors at [s] (the thesis's 0.1 ns, then the list).
+/// The time steps the tables show errors at \[s\] (the thesis's 0.1 ns, then the list).
 pub const TABLE_DTS: [f64; 6] = [0.1e-9, 0.2e-9, 0.5e-9, 1e-9, 2e-9, 5e-9];
 
 fn ns(x: f64) -> String {

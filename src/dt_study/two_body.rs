@@ -110,7 +110,7 @@ impl Model {
     }
 }
 
-/// One collision: geometry, model, particle radius [m], impact normal speed [m/s].
+/// One collision: geometry, model, particle radius \[m\], impact normal speed [m/s].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Case {
     pub geometry: Geometry,
@@ -122,26 +122,26 @@ pub struct Case {
 /// The time scales of a case, each a candidate for what limits the step.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CaseScales {
-    /// Reduced mass m* [kg], radius R* [m] and modulus E* [Pa] of the contact.
+    /// Reduced mass m* \[kg\], radius R* \[m\] and modulus E* \[Pa\] of the contact.
     pub reduced_mass: f64,
     pub reduced_radius: f64,
     pub modulus: f64,
-    /// Hertz contact time, eq 61 [s].
+    /// Hertz contact time, eq 61 \[s\].
     pub hertz_contact_time: f64,
-    /// Spring bound of velocity Verlet, 2√(m*/S_n) at the Hertz peak overlap (eq 8) [s].
+    /// Spring bound of velocity Verlet, 2√(m*/S_n) at the Hertz peak overlap (eq 8) \[s\].
     pub spring_bound: f64,
-    /// Damper bound of the restitution damping, 2m*/γ_n at the Hertz peak overlap [s].
+    /// Damper bound of the restitution damping, 2m*/γ_n at the Hertz peak overlap \[s\].
     pub restitution_damper_bound: f64,
-    /// Viscous relaxation time m*/c, c = 6πμR*²/H_min (wet only) [s].
+    /// Viscous relaxation time m*/c, c = 6πμR*²/H_min (wet only) \[s\].
     pub viscous_relaxation: Option<f64>,
     /// Central-difference bound of the damped spring, (2/ω)(√(1+ζ²) − ζ) with ω = √(k/m*),
     /// ζ = (γ_n + c)/(2√(k m*)) (Belytschko, Liu & Moran, Nonlinear Finite Elements, §6.3),
-    /// with k, γ_n at the Hertz peak overlap and c the viscous coefficient (wet) [s].
+    /// with k, γ_n at the Hertz peak overlap and c the viscous coefficient (wet) \[s\].
     pub damped_bound: f64,
 }
 
 impl CaseScales {
-    /// Explicit-damper bound 2m*/c of the viscous term (wet only) [s].
+    /// Explicit-damper bound 2m*/c of the viscous term (wet only) \[s\].
     pub fn viscous_bound(&self) -> Option<f64> {
         self.viscous_relaxation.map(|t| 2.0 * t)
     }
@@ -222,7 +222,7 @@ impl Case {
     }
 
     /// Simulated time cap: 40 eq-61 contact times (a wet rebound must also stretch its
-    /// bridge to rupture; a stuck pair is classified at the cap) [s].
+    /// bridge to rupture; a stuck pair is classified at the cap) \[s\].
     pub fn max_time(&self) -> f64 {
         40.0 * self.scales().hertz_contact_time
     }
@@ -282,11 +282,11 @@ pub struct Run {
     pub outcome: Outcome,
     /// Rebound speed / impact speed (0 when stuck, NaN when unstable).
     pub restitution: f64,
-    /// Duration of the first solid contact δ > 0 [s] (NaN if it never ends).
+    /// Duration of the first solid contact δ > 0 \[s\] (NaN if it never ends).
     pub contact_duration: f64,
-    /// Overlap when the approach speed first falls to 1 % of v0 [m].
+    /// Overlap when the approach speed first falls to 1 % of v0 \[m\].
     pub stopping_overlap: f64,
-    /// Largest overlap up to the end of the run [m].
+    /// Largest overlap up to the end of the run \[m\].
     pub peak_overlap: f64,
     /// Largest normal relative speed over the impact speed.
     pub max_speed_ratio: f64,
@@ -295,12 +295,12 @@ pub struct Run {
     #[serde(skip)]
     pub history: Vec<f64>,
     pub steps: u64,
-    /// Wall-clock time of the run [s].
+    /// Wall-clock time of the run \[s\].
     pub wall_time: f64,
 }
 
 /// Sample times of the velocity history of `case`: uniform on [0, 2 t_c] and geometric from
-/// 0.01 ns to 2 t_c, merged [s].
+/// 0.01 ns to 2 t_c, merged \[s\].
 pub fn history_times(case: &Case) -> Vec<f64> {
     let window = 2.0 * case.scales().hertz_contact_time;
     let mut t: Vec<f64> = (0..=HISTORY_UNIFORM)
@@ -495,7 +495,7 @@ pub fn errors(run: &Run, reference: &Run, v0: f64) -> Errors {
     }
 }
 
-/// Largest stable dt between a stable `lo` and an unstable `hi` [s], by geometric bisection
+/// Largest stable dt between a stable `lo` and an unstable `hi` \[s\], by geometric bisection
 /// to a ratio hi/lo ≤ 1 + `rel_width`. Returns (lo, hi).
 pub fn stability_limit(case: &Case, mut lo: f64, mut hi: f64, rel_width: f64) -> (f64, f64) {
     while hi / lo > 1.0 + rel_width {
@@ -530,7 +530,7 @@ pub fn cases(radii: &[f64], speeds: &[f64]) -> Vec<Case> {
     out
 }
 
-/// The ladder of the study [s]: the reference 0.01 ns, 0.02, 0.05, the thesis's 0.1 ns, then
+/// The ladder of the study \[s\]: the reference 0.01 ns, 0.02, 0.05, the thesis's 0.1 ns, then
 /// 0.2–5 ns and on (1-2-5) until unstable. The reference is ten times below the thesis's step
 /// because the wet stop is first order in dt (error ≈ dt c/(2m*)): against a reference only
 /// twice smaller, the error of 0.1 ns would read half its size.
@@ -550,13 +550,13 @@ pub struct CaseResult {
     pub runs: Vec<Run>,
     /// Errors of each run against `runs[0]`.
     pub errors: Vec<Errors>,
-    /// Bracket of the largest stable dt (lo stable, hi unstable) [s]; None if the whole
+    /// Bracket of the largest stable dt (lo stable, hi unstable) \[s\]; None if the whole
     /// ladder stayed stable.
     pub stability: Option<(f64, f64)>,
 }
 
 impl CaseResult {
-    /// Largest ladder dt whose error stays below `tolerance` with every smaller dt too [s].
+    /// Largest ladder dt whose error stays below `tolerance` with every smaller dt too \[s\].
     pub fn largest_accurate_dt(&self, tolerance: f64) -> Option<f64> {
         let mut best = None;
         for (r, e) in self.runs.iter().zip(&self.errors).skip(1) {

@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! The DEM engine: spheres and an optional flat wall, velocity Verlet with rotation at a
 //! fixed time step, a Verlet neighbour list, and the scene's contact law.
 //!

@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! Deterministic clusters with contacts, for benchmarks and the time-step studies.
 //!
 //! A *lattice cluster* is a ball of face-centred-cubic sites with nearest-neighbour distance

@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! The contact-law verification kit: two-body checks of every law against theory. The same
 //! code computes the table that `capdem verify contacts` prints and that the
 //! `verification/contacts.rs` tests assert on. Every row carries its tolerance and the basis

@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! capdem's counterparts of the thesis's printed numbers, with the project's conventions
 //! (spec §3–§5): reduced radius R*, eq-10 modulus E*, reduced mass m*, eq-45 capillary
 //! radius for bridges, 16 % of each particle's liquid to a bridge. SI throughout.

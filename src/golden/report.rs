@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::invalid_html_tags)]
 //! Printed-against-computed tables and their Markdown/CSV rendering.
 
 use super::data::Printed;

@@ -29,14 +29,14 @@ pub const MIN_STEPS_PER_CONTACT: f64 = 10.0;
 
 /// Potential energy of a JKR contact of radius a, relative to separated surfaces: the work
 /// ∫F dδ along F(a) = 4E*a³/(3R*) − √(8πWE*a³), δ(a) = a²/R* − √(2πWa/E*) from a = 0:
-/// U = 8E*a⁵/(15R*²) − (4/3)√(2πWE*) a^{7/2}/R* + πWa² [J].
+/// U = 8E*a⁵/(15R*²) − (4/3)√(2πWE*) a^{7/2}/R* + πWa² \[J\].
 pub fn jkr_energy(g: &JkrGeometry, a: f64) -> f64 {
     let (r, e, w) = (g.reduced_radius, g.e_star, g.surface_energy);
     8.0 * e * a.powi(5) / (15.0 * r * r) - 4.0 / 3.0 * (2.0 * PI * w * e).sqrt() * a.powf(3.5) / r
         + PI * w * a * a
 }
 
-/// Hertz elastic energy (8/15) E*√R* δ^{5/2} at overlap δ > 0 (0 otherwise) [J].
+/// Hertz elastic energy (8/15) E*√R* δ^{5/2} at overlap δ > 0 (0 otherwise) \[J\].
 pub fn hertz_energy(e_star: f64, reduced_radius: f64, overlap: f64) -> f64 {
     if overlap > 0.0 {
         8.0 / 15.0 * e_star * reduced_radius.sqrt() * overlap.powf(2.5)
@@ -45,7 +45,7 @@ pub fn hertz_energy(e_star: f64, reduced_radius: f64, overlap: f64) -> f64 {
     }
 }
 
-/// The tracked energy of `sim` (module doc) [J].
+/// The tracked energy of `sim` (module doc) \[J\].
 pub fn tracked_energy(sim: &Simulation) -> f64 {
     let p = &sim.particles;
     let adhesive = sim.law().adhesive();

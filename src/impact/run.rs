@@ -49,7 +49,7 @@ pub const IMPACT_STEPS_PER_CONTACT: f64 = 50.0;
 pub struct ImpactSettings {
     /// Impact speed along −wall normal [m/s].
     pub velocity: f64,
-    /// Initial gap between the wall and the lowest sphere surface [m].
+    /// Initial gap between the wall and the lowest sphere surface \[m\].
     pub gap: f64,
     pub time_step: f64,
     /// Steps between analysis samples.
@@ -65,7 +65,7 @@ pub struct ImpactSettings {
     pub cg_tolerance: f64,
 }
 
-/// Default time step [s]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
+/// Default time step \[s\]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
 /// contact (the smallest particle on the wall at V, and two smallest at 2V); wet, in addition
 /// at most half the engine's stability estimate (the viscous term 2m*/c, when it is
 /// integrated explicitly; an implicit treatment leaves the Hertz bound).
@@ -148,7 +148,7 @@ pub struct ImpactCheckpoint {
     pub scene: String,
     /// Where the run came from (recorded in summary.json).
     pub provenance: Provenance,
-    /// Tracked energy at the start ([`crate::impact::guard::tracked_energy`]) [J].
+    /// Tracked energy at the start ([`crate::impact::guard::tracked_energy`]) \[J\].
     pub initial_energy: f64,
     /// Largest growth of the tracked energy so far, as a fraction of the incident energy.
     pub max_energy_gain: f64,

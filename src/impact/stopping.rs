@@ -2,9 +2,9 @@
 //! asymptotic values").
 //!
 //! The rule, checked at every sample of the observables:
-//! 1. at least `min_time` [s] of simulated time has passed (the agglomerate must have
+//! 1. at least `min_time` \[s\] of simulated time has passed (the agglomerate must have
 //!    reached the wall and rebounded or settled), and
-//! 2. over the trailing `window` [s], the capture ratio and the damage ratio each moved by
+//! 2. over the trailing `window` \[s\], the capture ratio and the damage ratio each moved by
 //!    at most `ratio_tolerance` (absolute), and
 //! 3. the kinetic energy is below `kinetic_fraction` of the initial kinetic energy
 //!    (what still moves is drifting fragments, not a collision in progress) *or* it changed
@@ -22,9 +22,9 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StoppingRule {
-    /// Simulated time before the plateau test applies [s].
+    /// Simulated time before the plateau test applies \[s\].
     pub min_time: f64,
-    /// Trailing window over which observables must not move [s].
+    /// Trailing window over which observables must not move \[s\].
     pub window: f64,
     /// Largest absolute change of capture and damage ratio allowed over the window.
     pub ratio_tolerance: f64,
@@ -32,7 +32,7 @@ pub struct StoppingRule {
     pub kinetic_fraction: f64,
     /// Largest change of the fragmented share of the particles over the window.
     pub fragment_tolerance: f64,
-    /// Hard cap on simulated time [s].
+    /// Hard cap on simulated time \[s\].
     pub max_time: f64,
 }
 
@@ -52,8 +52,8 @@ pub struct Sample {
 pub struct Criterion {
     /// `min_time`, `capture_ratio`, `damage_ratio`, `kinetic_energy` or `fragmented`.
     pub name: String,
-    /// Elapsed time [s] (`min_time`), the spread over the window (ratios, `fragmented`), or
-    /// the smaller of the last kinetic energy and its spread [J] (`kinetic_energy`, against
+    /// Elapsed time \[s\] (`min_time`), the spread over the window (ratios, `fragmented`), or
+    /// the smaller of the last kinetic energy and its spread \[J\] (`kinetic_energy`, against
     /// `kinetic_fraction` of the incident energy).
     pub value: f64,
     /// The limit the value must not exceed (`min_time`: must reach).
@@ -91,7 +91,7 @@ pub enum Verdict {
 
 impl StoppingRule {
     /// Judges the run from its samples so far (in time order). `initial_kinetic_energy` is
-    /// that of the rigid approach [J].
+    /// that of the rigid approach \[J\].
     pub fn verdict(&self, samples: &[Sample], initial_kinetic_energy: f64) -> Verdict {
         self.assess(samples, initial_kinetic_energy).verdict
     }

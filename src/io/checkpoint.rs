@@ -143,7 +143,7 @@ pub fn decode<T: DeserializeOwned>(path: &Path, bytes: &[u8]) -> Result<T, Check
     Ok(state)
 }
 
-/// Largest memory a decoded checkpoint may claim [bytes]: 8 GiB, above a million-particle state
+/// Largest memory a decoded checkpoint may claim \[bytes\]: 8 GiB, above a million-particle state
 /// with its contacts (a 4000-particle agglomerate decodes to a few MB), below this machine's.
 pub const DECODE_LIMIT_BYTES: usize = 8 << 30;
 

@@ -78,11 +78,11 @@ pub enum DumpError {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DumpMeta {
     pub model: Option<BondKind>,
-    /// Σ½mv² at impact start [J].
+    /// Σ½mv² at impact start \[J\].
     pub incident_kinetic_energy: Option<f64>,
     /// Unit wall normal, pointing into the scene.
     pub wall_normal: Option<Vec3>,
-    /// A point of the wall plane [m].
+    /// A point of the wall plane \[m\].
     pub wall_point: Option<Vec3>,
 }
 
@@ -90,7 +90,7 @@ pub struct DumpMeta {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DumpFrame {
     pub timestep: u64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: Option<f64>,
     /// Atom ids, sorted ascending; particle `i` has id `ids[i]`.
     pub ids: Vec<u64>,

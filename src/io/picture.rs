@@ -15,10 +15,10 @@ use std::path::Path;
 pub struct PictureOptions {
     /// Wall normal, pointing into the scene (need not be unit length, must not be zero).
     pub wall_normal: Vec3,
-    /// A point on the wall plane [m]; the side view draws the wall there. `None`: origin, no wall line.
+    /// A point on the wall plane \[m\]; the side view draws the wall there. `None`: origin, no wall line.
     pub wall_point: Option<Vec3>,
     pub title: String,
-    /// Picture size [px].
+    /// Picture size \[px\].
     pub width: u32,
     pub height: u32,
 }

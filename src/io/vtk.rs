@@ -1,5 +1,5 @@
 //! VTK legacy ASCII PolyData for ParaView: one vertex per particle with point data
-//! `id` (1-based, as the dump), `radius` [m], `velocity` [m/s], `force` [N], `fragment`
+//! `id` (1-based, as the dump), `radius` \[m\], `velocity` [m/s], `force` \[N\], `fragment`
 //! (0 noise, 1 residual agglomerate, ...), `wall` (1 if held by the wall).
 //!
 //! Format: "VTK File Formats", VTK User's Guide (Kitware), legacy `DATASET POLYDATA` with

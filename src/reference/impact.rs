@@ -1,3 +1,5 @@
+#![allow(missing_docs)]
+#![allow(rustdoc::broken_intra_doc_links)]
 //! `capdem crosscheck lammps impact AGG --velocity V --output DIR`: one dry impact in both
 //! codes from the same initial state, with the same step and end time, both final states
 //! analysed by capdem's own analysis ([`crate::analysis::analyse`]).

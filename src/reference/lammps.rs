@@ -271,7 +271,7 @@ impl Lammps {
             .collect())
     }
 
-    /// Positions [m], in atom-ID order.
+    /// Positions \[m\], in atom-ID order.
     pub fn positions(&mut self) -> Result<Vec<[f64; 3]>, LammpsError> {
         self.gather_vec3("x")
     }
@@ -283,7 +283,7 @@ impl Lammps {
     pub fn angular_velocities(&mut self) -> Result<Vec<[f64; 3]>, LammpsError> {
         self.gather_vec3("omega")
     }
-    /// Forces [N] of the last force evaluation, in atom-ID order.
+    /// Forces \[N\] of the last force evaluation, in atom-ID order.
     pub fn forces(&mut self) -> Result<Vec<[f64; 3]>, LammpsError> {
         self.gather_vec3("f")
     }
@@ -291,7 +291,7 @@ impl Lammps {
     pub fn torques(&mut self) -> Result<Vec<[f64; 3]>, LammpsError> {
         self.gather_vec3("torque")
     }
-    /// Radii [m], in atom-ID order.
+    /// Radii \[m\], in atom-ID order.
     pub fn radii(&mut self) -> Result<Vec<f64>, LammpsError> {
         self.gather_f64("radius", 1)
     }

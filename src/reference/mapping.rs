@@ -52,7 +52,7 @@ pub fn wall_modulus(e_star: f64, poisson_ratio: f64) -> f64 {
     2.0 * (1.0 - poisson_ratio * poisson_ratio) * e_star
 }
 
-/// LAMMPS's break separation of a JKR contact (positive) [m].
+/// LAMMPS's break separation of a JKR contact (positive) \[m\].
 pub fn lammps_break_separation(p: &PairMaterial, reduced_radius: f64) -> f64 {
     let gamma = jkr_cohesion(p.surface_energy);
     (3.0 * PI * PI / 16.0 * reduced_radius * gamma * gamma / (p.e_star * p.e_star)).cbrt()
@@ -99,7 +99,7 @@ pub fn supported(law: LawKind) -> Result<(), String> {
 /// Radius classes: atom types whose pair coefficients are calibrated at one radius each.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RadiusClasses {
-    /// Representative radius of each class (type k + 1) [m].
+    /// Representative radius of each class (type k + 1) \[m\].
     pub radius: Vec<f64>,
     /// Class of each particle (0-based).
     pub of_particle: Vec<usize>,

@@ -23,7 +23,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
-/// Radius of the two-body checks [m] (the verification kit's 11 µm).
+/// Radius of the two-body checks \[m\] (the verification kit's 11 µm).
 pub const RADIUS: f64 = 11e-6;
 const DENSITY: f64 = 2500.0;
 
@@ -216,7 +216,7 @@ impl LammpsTwoBody {
         self.lmp.command("run 1 post no")
     }
 
-    /// Normal force on body 1, positive repulsive [N].
+    /// Normal force on body 1, positive repulsive \[N\].
     pub fn normal_force(&mut self) -> Result<f64, LammpsError> {
         let f = self.lmp.forces()?;
         Ok(if self.wall { f[0][2] } else { -f[0][0] })

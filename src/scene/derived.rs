@@ -12,7 +12,7 @@ use crate::timestep::TimeScales;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// Equilibrium separation D0 of the Tabor number [m] (thesis 3.3.1.1: 1.65 Å).
+/// Equilibrium separation D0 of the Tabor number \[m\] (thesis 3.3.1.1: 1.65 Å).
 pub const TABOR_D0: f64 = 1.65e-10;
 
 /// Fraction of the limiting time scale taken as a time-step candidate (thesis 3.3.2.3: 1 %).
@@ -23,23 +23,23 @@ pub const DT_FRACTION: f64 = 0.01;
 pub struct PairQuantities {
     /// Which pair: `r_min-r_min`, `r_max-r_max`, `r_min-wall`, `r_max-wall`.
     pub pair: String,
-    /// R* [m], E* (eq 10) [Pa] and W (eq 58) [J/m²].
+    /// R* \[m\], E* (eq 10) \[Pa\] and W (eq 58) [J/m²].
     pub reduced_radius_m: f64,
     pub effective_modulus_pa: f64,
     pub work_of_adhesion_j_per_m2: f64,
     /// Tabor number (R*W²/(E*²D0³))^{1/3} [-]: JKR applies above about 3.
     pub tabor_number: f64,
-    /// JKR pull-off force (3/2)πWR* (eq 14) [N] and equilibrium radius a0 (eq 15) [m].
+    /// JKR pull-off force (3/2)πWR* (eq 14) \[N\] and equilibrium radius a0 (eq 15) \[m\].
     pub pull_off_force_n: f64,
     pub equilibrium_radius_m: f64,
-    /// Dry bond energy 0.6πa0²W (eq 68) [J]; pairs only.
+    /// Dry bond energy 0.6πa0²W (eq 68) \[J\]; pairs only.
     pub dry_bond_energy_j: Option<f64>,
-    /// In-contact capillary force 2πRγ cos θ (eq 60; wall eq 59) [N].
+    /// In-contact capillary force 2πRγ cos θ (eq 60; wall eq 59) \[N\].
     pub capillary_force_n: f64,
-    /// Wet bond energy (eq 69) [J]; pairs only.
+    /// Wet bond energy (eq 69) \[J\]; pairs only.
     pub wet_bond_energy_j: Option<f64>,
-    /// Hertz contact time (eq 61) at the reference speed [s], and 1 % of the limiting time
-    /// scale, dry and wet (with the viscous relaxation m*/c) [s].
+    /// Hertz contact time (eq 61) at the reference speed \[s\], and 1 % of the limiting time
+    /// scale, dry and wet (with the viscous relaxation m*/c) \[s\].
     pub hertz_contact_time_s: f64,
     pub dt_candidate_dry_s: f64,
     pub dt_candidate_wet_s: f64,

@@ -62,7 +62,7 @@ impl From<InputError> for SceneError {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub young_modulus: Option<f64>,
     /// Poisson's ratio ν [-].
     pub poisson_ratio: Option<f64>,
@@ -72,7 +72,7 @@ pub struct MaterialSpec {
     /// [J/m²]. `surface_energy` is accepted as its older name.
     #[serde(alias = "surface_energy")]
     pub work_of_adhesion: Option<f64>,
-    /// Contact angle θ of the liquid on this solid [degrees].
+    /// Contact angle θ of the liquid on this solid \[degrees\].
     pub contact_angle_deg: Option<f64>,
 }
 
@@ -267,9 +267,9 @@ impl ConventionsSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClassSpec {
-    /// Smallest radius [m].
+    /// Smallest radius \[m\].
     pub r_min: f64,
-    /// Largest radius [m].
+    /// Largest radius \[m\].
     pub r_max: f64,
     /// Share of the total mass [-] (normalised over the classes).
     pub mass_share: Option<f64>,
@@ -283,7 +283,7 @@ pub struct ClassSpec {
 pub struct SizeDistributionSpec {
     /// Radius classes (default: Table 3:3).
     pub classes: Option<Vec<ClassSpec>>,
-    /// Explicit radii [m], one per particle (instead of `classes`).
+    /// Explicit radii \[m\], one per particle (instead of `classes`).
     pub radii: Option<Vec<f64>>,
 }
 
@@ -303,9 +303,9 @@ pub struct FormationSpec {
     pub steps_per_contact: f64,
     /// Impact speed of that contact time, a bound on formation speeds [m/s].
     pub reference_speed: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
-    /// Cap on each stage's simulated time [s].
+    /// Cap on each stage's simulated time \[s\].
     pub max_stage_time: f64,
     pub rest: RestCriterion,
 }
@@ -336,11 +336,11 @@ pub struct WettingSpec {
     pub liquid_content: Option<f64>,
     /// Fraction of the engine's stable-step estimate taken as the step (the step rule) [-].
     pub step_fraction: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
     /// Time integration of the viscous damping.
     pub viscous_integration: ViscousIntegration,
-    /// Cap on simulated time [s].
+    /// Cap on simulated time \[s\].
     pub max_time: f64,
     pub rest: RestCriterion,
 }
@@ -366,7 +366,7 @@ impl Default for WettingSpec {
 pub struct StoppingSpec {
     /// Simulated time before the plateau test, in units of t [-].
     pub min_time_factor: f64,
-    /// Shortest plateau window [s].
+    /// Shortest plateau window \[s\].
     pub window_min: f64,
     /// Plateau window in units of R/V, if longer than `window_min` [-].
     pub window_factor: f64,
@@ -415,25 +415,25 @@ impl StoppingSpec {
 pub struct ImpactSpec {
     /// Impact speed (`capdem impact` needs it here or as `--velocity`) [m/s].
     pub velocity: Option<f64>,
-    /// Initial gap between the wall and the lowest sphere surface [m].
+    /// Initial gap between the wall and the lowest sphere surface \[m\].
     pub gap: f64,
     /// Steps per eq-61 Hertz contact time of the stiffest likely contact (the dry step rule).
     pub steps_per_contact: f64,
     /// Wet: at most this fraction of the engine's stable-step estimate [-].
     pub wet_step_fraction: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
     /// Time integration of the viscous damping (wet).
     pub viscous_integration: ViscousIntegration,
     /// Relative residual of the conjugate gradients (`implicit_global_iterative`) [-].
     pub cg_tolerance: f64,
-    /// Simulated time between analysis samples [s].
+    /// Simulated time between analysis samples \[s\].
     pub sample_interval: f64,
     /// Samples between dumps (0: the first and last only).
     pub dump_every: u64,
     /// Samples between checkpoints (0: none).
     pub checkpoint_every: u64,
-    /// Fixed time cap instead of the stopping rule's [s].
+    /// Fixed time cap instead of the stopping rule's \[s\].
     pub max_time: Option<f64>,
     pub stopping: StoppingSpec,
 }
@@ -461,7 +461,7 @@ impl Default for ImpactSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
-    /// A point of the plane [m].
+    /// A point of the plane \[m\].
     pub point: Vec<f64>,
     /// Normal towards the particles [-].
     pub normal: Vec<f64>,
@@ -471,7 +471,7 @@ pub struct WallSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleSpec {
-    /// Centre [m].
+    /// Centre \[m\].
     pub position: Vec<f64>,
     /// Velocity [m/s].
     #[serde(default)]
@@ -479,7 +479,7 @@ pub struct ParticleSpec {
     /// Angular velocity [rad/s].
     #[serde(default)]
     pub angular_velocity: Option<Vec<f64>>,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
     /// Index into `particle_materials`.
     #[serde(default)]
@@ -493,7 +493,7 @@ pub struct Scene {
     /// Explicit-particle scenes: the contact law preset.
     #[serde(default)]
     pub law: Option<LawKind>,
-    /// Explicit-particle scenes: the fixed time step [s].
+    /// Explicit-particle scenes: the fixed time step \[s\].
     #[serde(default)]
     pub time_step: Option<f64>,
     /// Explicit-particle scenes: initial surface liquid α_s, a fraction of each particle's

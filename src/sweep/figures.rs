@@ -1,3 +1,4 @@
+#![allow(missing_docs)]
 //! Figs 4:5–4:7 and the regime borders of a collected sweep (thesis 4.3–4.5).
 //!
 //! A *condition* is one (liquid content, impact velocity). Its marker is the mean over the

@@ -1,3 +1,4 @@
+#![allow(missing_docs)]
 //! Accuracy maps of the closed forms against the exact bridge, the thesis's own conditions,
 //! and the work-precision report: `capdem bridge maps --output paper/young_laplace`.
 //!
