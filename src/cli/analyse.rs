@@ -14,6 +14,9 @@ use crate::state::Vec3;
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
 
+/// Arguments of `capdem analyse`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// A capdem (or LAMMPS/LIGGGHTS `dump custom`) text dump, whose last frame is analysed, or
@@ -25,7 +28,7 @@ pub struct Args {
     /// dry or wet laws for the adhesive force and bond energies (default: the dump's `model`).
     #[arg(long)]
     pub model: Option<String>,
-    /// DBSCAN neighbour radius \[m\].
+    /// DBSCAN neighbour radius [m].
     #[arg(long, default_value_t = THESIS_NEIGHBOUR_RADIUS, allow_hyphen_values = true)]
     pub neighbour_radius: f64,
     /// DBSCAN minimum points, the point itself included.
@@ -96,6 +99,7 @@ fn read_frames(path: &std::path::Path) -> Result<Vec<DumpFrame>, Box<dyn std::er
     Ok(vec![frame])
 }
 
+/// Runs `capdem analyse` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     check("--neighbour-radius", args.neighbour_radius, "> 0 m", |x| {
         x > 0.0

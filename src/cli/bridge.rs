@@ -12,12 +12,15 @@ use crate::capillary::table::{CapillaryTable, TableGrid};
 use crate::capillary::young_laplace::{self, BridgeSpec, SolverOptions, Stepper};
 use crate::error::{InputError, check};
 
+/// Arguments of `capdem bridge`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
+    /// What to compute.
     #[command(subcommand)]
     pub command: BridgeCommand,
 }
 
+/// `capdem bridge force|rupture|maps|table`.
 #[derive(Debug, Subcommand)]
 pub enum BridgeCommand {
     /// Static capillary force of one bridge.
@@ -31,12 +34,14 @@ pub enum BridgeCommand {
 }
 
 /// The two solids.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Pair {
-    /// Radius of sphere 1 \[m\].
+    /// Radius of sphere 1 [m].
     #[arg(long)]
     pub r1: f64,
-    /// Radius of sphere 2 \[m\].
+    /// Radius of sphere 2 [m].
     #[arg(long, conflicts_with = "wall", required_unless_present = "wall")]
     pub r2: Option<f64>,
     /// Sphere 1 against a flat wall.
@@ -44,29 +49,42 @@ pub struct Pair {
     pub wall: bool,
 }
 
+/// The static force law of `capdem bridge force`.
 #[derive(Debug, Clone, Copy, ValueEnum, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ForceModel {
+    /// The exact solution, solved now (GSL).
     YoungLaplace,
+    /// Rabinovich et al. 2005 (eq 43; eq 33 at a wall).
     Rabinovich,
     /// The tabulated exact law (needs --table).
     Table,
 }
 
+/// The rupture law of `capdem bridge rupture`.
 #[derive(Debug, Clone, Copy, ValueEnum, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RuptureModel {
+    /// The exact fold of the constant-volume family, solved now (GSL).
     YoungLaplace,
+    /// Willett et al. 2000 (eq 53 equal spheres, eq 52 otherwise).
     Willett,
+    /// Lian et al. 1993 (eq 51).
     Lian,
+    /// The tabulated exact fold (needs --table).
     Table,
 }
 
+/// GSL ODE stepper of the exact solver.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum StepperArg {
+    /// Runge–Kutta Prince–Dormand (8, 9).
     Rk8pd,
+    /// Runge–Kutta–Fehlberg (4, 5).
     Rkf45,
+    /// Implicit fourth-order Runge–Kutta (Gauss).
     Rk4imp,
+    /// Implicit Bulirsch–Stoer (Bader–Deuflhard).
     Bsimp,
 }
 
@@ -81,6 +99,7 @@ impl From<StepperArg> for Stepper {
     }
 }
 
+/// Settings of the exact solver.
 #[derive(Debug, ClapArgs)]
 pub struct Solver {
     /// ODE tolerance of the exact solver.
@@ -94,24 +113,30 @@ pub struct Solver {
     pub table: PathBuf,
 }
 
+/// Arguments of `capdem bridge force`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct ForceArgs {
+    /// The two solids.
     #[command(flatten)]
     pub pair: Pair,
-    /// Liquid volume \[m³\].
+    /// Liquid volume [m³].
     #[arg(long)]
     pub volume: f64,
-    /// Surface separation \[m\].
+    /// Surface separation [m].
     #[arg(long)]
     pub separation: f64,
-    /// Contact angle \[degrees\].
+    /// Contact angle [degrees].
     #[arg(long)]
     pub contact_angle: f64,
     /// Surface tension [N/m].
     #[arg(long, default_value_t = 0.073)]
     pub surface_tension: f64,
+    /// Force law.
     #[arg(long, value_enum, default_value = "young-laplace")]
     pub model: ForceModel,
+    /// Settings of the exact solver.
     #[command(flatten)]
     pub solver: Solver,
     /// Print JSON.
@@ -119,24 +144,32 @@ pub struct ForceArgs {
     pub json: bool,
 }
 
+/// Arguments of `capdem bridge rupture`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct RuptureArgs {
+    /// The two solids.
     #[command(flatten)]
     pub pair: Pair,
-    /// Liquid volume \[m³\].
+    /// Liquid volume [m³].
     #[arg(long)]
     pub volume: f64,
-    /// Contact angle \[degrees\].
+    /// Contact angle [degrees].
     #[arg(long)]
     pub contact_angle: f64,
+    /// Rupture law.
     #[arg(long, value_enum, default_value = "young-laplace")]
     pub model: RuptureModel,
+    /// Settings of the exact solver.
     #[command(flatten)]
     pub solver: Solver,
+    /// Print JSON.
     #[arg(long)]
     pub json: bool,
 }
 
+/// Arguments of `capdem bridge maps`.
 #[derive(Debug, ClapArgs)]
 pub struct MapsArgs {
     /// Output folder.
@@ -147,11 +180,13 @@ pub struct MapsArgs {
     pub criterion: PathBuf,
 }
 
+/// Arguments of `capdem bridge table`.
 #[derive(Debug, ClapArgs)]
 pub struct TableArgs {
     /// Where to cache the table.
     #[arg(long, default_value = "paper/young_laplace/capillary_table.json")]
     pub output: PathBuf,
+    /// ODE tolerance of the exact solver.
     #[arg(long, default_value_t = 1e-10)]
     pub tolerance: f64,
 }
@@ -375,6 +410,7 @@ fn rupture(a: RuptureArgs) -> Result<(), Box<dyn std::error::Error>> {
     print(a.json, &report)
 }
 
+/// Runs `capdem bridge` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
         BridgeCommand::Force(a) => force(a),

@@ -10,12 +10,17 @@ use crate::impact::run::load_agglomerate_of;
 use crate::io::atomic::write_atomic;
 use std::path::PathBuf;
 
+/// Arguments of `capdem dt-study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// Which study.
     #[command(subcommand)]
     pub study: Study,
 }
 
+/// `capdem dt-study two-body|agglomerate`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, clap::Subcommand)]
 pub enum Study {
     /// Head-on particle–particle and particle–wall collisions (Hertz, JKR, wet) at
@@ -41,13 +46,13 @@ pub enum Study {
         /// Impact speed [m/s].
         #[arg(long, default_value_t = 3.0)]
         velocity: f64,
-        /// Initial gap between the wall and the lowest sphere \[m\] (as `capdem impact`).
+        /// Initial gap between the wall and the lowest sphere [m] (as `capdem impact`).
         #[arg(long, default_value_t = 1e-6)]
         gap: f64,
-        /// Reference (smallest) time step \[ns\].
+        /// Reference (smallest) time step [ns].
         #[arg(long, default_value_t = 0.1)]
         reference_dt: f64,
-        /// Ladder of time steps \[ns\], run in order until the first unstable one.
+        /// Ladder of time steps [ns], run in order until the first unstable one.
         #[arg(
             long,
             value_delimiter = ',',
@@ -76,6 +81,7 @@ fn ns_to_s(ns: f64) -> f64 {
         .expect("a finite f64 prints as a parsable number")
 }
 
+/// Runs `capdem dt-study` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.study {
         Study::Agglomerate {

@@ -11,11 +11,16 @@ use std::path::PathBuf;
 /// Target code.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 pub enum Target {
+    /// A LIGGGHTS data file and input script.
     Liggghts,
 }
 
+/// Arguments of `capdem export`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// The code to write the scene for.
     pub target: Target,
     /// Scene file whose materials the exported scene uses (default Table 3:1).
     #[arg(long)]
@@ -29,7 +34,7 @@ pub struct Args {
     /// Impact speed toward the wall [m/s].
     #[arg(long, default_value_t = 2.0)]
     pub speed: f64,
-    /// Time step \[s\].
+    /// Time step [s].
     #[arg(long, default_value_t = 1e-10)]
     pub dt: f64,
     /// Steps to run.
@@ -40,6 +45,7 @@ pub struct Args {
     pub out: PathBuf,
 }
 
+/// Runs `capdem export` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     // The same bound as `capdem form` (a count of 2^64 - 1 aborted on allocation).
     check("particles", args.particles as f64, "[1, 1e6]", |v| {

@@ -11,6 +11,9 @@ use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
+/// Arguments of `capdem form`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Scene file (materials, size distribution, formation settings, laws); default the
@@ -29,10 +32,10 @@ pub struct Args {
     /// Solid volume fraction of the insertion sphere, (0, 0.35] (default the scene's: 0.30).
     #[arg(long)]
     pub insertion_packing: Option<f64>,
-    /// Time step \[s\]; default 1/50 of the eq-61 contact time of the smallest pair at 1 m/s.
+    /// Time step [s]; default 1/50 of the eq-61 contact time of the smallest pair at 1 m/s.
     #[arg(long)]
     pub time_step: Option<f64>,
-    /// Cap on each stage's simulated time \[s\] (default the scene's: 0.02).
+    /// Cap on each stage's simulated time [s] (default the scene's: 0.02).
     #[arg(long)]
     pub max_stage_time: Option<f64>,
     /// Characterisation JSON (default: OUTPUT with `.json` appended).
@@ -82,6 +85,7 @@ pub(crate) fn spinner() -> ProgressBar {
     bar
 }
 
+/// Runs `capdem form` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let (scene, overrides) = args.scene()?;
     let settings = scene.formation_settings()?;

@@ -18,6 +18,9 @@ use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
+/// Arguments of `capdem impact`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Agglomerate file from `capdem form` or `capdem wet` (ignored with --resume).
@@ -33,7 +36,7 @@ pub struct Args {
     /// Output directory.
     #[arg(long)]
     pub output: PathBuf,
-    /// Time step \[s\]. Default: dry, 1/50 of the eq-61 Hertz contact time of the smallest
+    /// Time step [s]. Default: dry, 1/50 of the eq-61 Hertz contact time of the smallest
     /// particle on the wall at V (and of two smallest at 2V); wet, also at most half the
     /// engine's stability estimate (the viscous bridge term limits it).
     #[arg(long, allow_hyphen_values = true)]
@@ -49,10 +52,10 @@ pub struct Args {
     /// scene's, 1e-10). With --resume the checkpoint's tolerance is used.
     #[arg(long)]
     pub cg_tolerance: Option<f64>,
-    /// Initial gap between wall and agglomerate \[m\] (default the scene's, 1 µm).
+    /// Initial gap between wall and agglomerate [m] (default the scene's, 1 µm).
     #[arg(long, allow_hyphen_values = true)]
     pub gap: Option<f64>,
-    /// Cap on simulated time \[s\] (default 12 (gap + R)/V, R the equivalent radius).
+    /// Cap on simulated time [s] (default 12 (gap + R)/V, R the equivalent radius).
     #[arg(long, allow_hyphen_values = true)]
     pub max_time: Option<f64>,
     /// Samples (every 0.5 µs) between dumps (default the scene's, 20).
@@ -234,6 +237,7 @@ pub fn parse_integration(name: &str) -> Result<ViscousIntegration, String> {
     ViscousIntegration::from_name(name).map_err(|e| e.to_string())
 }
 
+/// Runs `capdem impact` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     crate::io::atomic::create_dir_all(&args.output)?;
     let ck_path = checkpoint_path(&args.output);

@@ -21,10 +21,12 @@ pub mod tables;
 #[derive(Debug, Parser)]
 #[command(name = "capdem", version, about)]
 pub struct Cli {
+    /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// capdem's subcommands, each with its `Args` and `run` in the file of its name.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Writes the thesis's printed tables against capdem's values (paper/tables).

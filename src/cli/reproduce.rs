@@ -16,8 +16,10 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// Arguments of `capdem reproduce`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// Sweep grid: quick (300 particles, minutes) or thesis (4000 particles, hours).
     #[arg(long, value_enum, default_value_t = Preset::Quick)]
     pub preset: Preset,
     /// Output folder (a small paper/).
@@ -25,6 +27,7 @@ pub struct Args {
     pub output: PathBuf,
 }
 
+/// Runs `capdem reproduce` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let out = &args.output;
     let mut index = format!(

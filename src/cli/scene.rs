@@ -6,12 +6,15 @@ use crate::scene::{Scene, reference};
 use clap::{Args as ClapArgs, Subcommand};
 use std::path::PathBuf;
 
+/// Arguments of `capdem scene`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
+    /// What to write or check.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// `capdem scene thesis|reference|check`.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Writes the thesis's scene, every field with its unit, meaning and source.
@@ -22,12 +25,16 @@ pub enum Command {
     },
     /// Writes the reference of every scene field (Markdown; docs/scene_reference.md).
     Reference {
+        /// Markdown file to write (stdout if absent).
         #[arg(long)]
         output: Option<PathBuf>,
     },
     /// Checks a scene file and prints it with every value resolved, its digest, and what its
     /// materials imply (Tabor numbers, pull-off forces, bond energies, time-step candidates).
-    Check { scene: PathBuf },
+    Check {
+        /// The scene file.
+        scene: PathBuf,
+    },
 }
 
 fn emit(text: &str, output: Option<PathBuf>) -> Result<(), Box<dyn std::error::Error>> {
@@ -41,6 +48,7 @@ fn emit(text: &str, output: Option<PathBuf>) -> Result<(), Box<dyn std::error::E
     }
 }
 
+/// Runs `capdem scene` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.command {
         Command::Thesis { output } => emit(&reference::annotated(&Scene::thesis()), output),

@@ -13,12 +13,15 @@ use clap::{Args as ClapArgs, Subcommand, ValueEnum};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Arguments of `capdem sweep`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
+    /// What to do with the sweep.
     #[command(subcommand)]
     pub action: Action,
 }
 
+/// A named grid of runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Preset {
     /// 300 particles, dry and 0.1 %, 0.5 / 2 / 5.2 m/s, one seed: minutes.
@@ -27,12 +30,15 @@ pub enum Preset {
     Thesis,
 }
 
+/// `capdem sweep plan|run|collect|figures`.
 #[derive(Debug, Subcommand)]
 pub enum Action {
     /// Writes DIR/plan.json: the list of runs.
     Plan {
+        /// The sweep's folder DIR.
         #[arg(long)]
         output: PathBuf,
+        /// The grid the overrides below start from.
         #[arg(long, value_enum, default_value_t = Preset::Quick)]
         preset: Preset,
         /// Overrides the preset's particle count.
@@ -62,7 +68,9 @@ pub enum Action {
     },
     /// Runs the undone cases of one shard (K/N, 1-based; default all of them).
     Run {
+        /// The sweep's folder (holding plan.json).
         dir: PathBuf,
+        /// The shard K/N to run: every N-th case from the K-th.
         #[arg(long, default_value = "1/1")]
         shard: String,
         /// Tasks at once (formations, wettings, impacts), sharing the cores; each
@@ -73,13 +81,18 @@ pub enum Action {
     },
     /// Gathers every case's summary into DIR/results.csv, the Table 4:1/4:2 comparisons,
     /// Figs 4:5–4:7 and the regime borders.
-    Collect { dir: PathBuf },
+    Collect {
+        /// The sweep's folder.
+        dir: PathBuf,
+    },
     /// Figs 4:5–4:7, the regime borders and Tables 4:1/4:2 of one or more sweeps (e.g. a dry
     /// and a wet sweep planned apart), written into OUTPUT; cases not finished yet are left
     /// out and counted in the table's list of sources.
     Figures {
+        /// The sweeps' folders.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+        /// Folder to write the figures and tables into.
         #[arg(long)]
         output: PathBuf,
     },
@@ -98,6 +111,7 @@ pub fn preset_plan(preset: Preset) -> SweepPlan {
     }
 }
 
+/// Runs `capdem sweep` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.action {
         Action::Plan {

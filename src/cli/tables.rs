@@ -5,6 +5,7 @@ use crate::golden::tables::{all_tables, readme};
 use crate::io::atomic::write_atomic;
 use std::path::PathBuf;
 
+/// Arguments of `capdem tables`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Output directory.
@@ -12,6 +13,7 @@ pub struct Args {
     pub output: PathBuf,
 }
 
+/// Runs `capdem tables` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let tables = all_tables();
     for t in &tables {

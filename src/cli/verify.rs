@@ -9,8 +9,10 @@ pub enum Kit {
     Contacts,
 }
 
+/// Arguments of `capdem verify`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// The kit to run.
     pub kit: Kit,
 }
 

@@ -11,6 +11,9 @@ use crate::scene::Scene;
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
 
+/// Arguments of `capdem wet`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Dry agglomerate file from `capdem form`.
@@ -27,7 +30,7 @@ pub struct Args {
     /// Wet agglomerate file to write.
     #[arg(long)]
     pub output: PathBuf,
-    /// Time step \[s\]; default half the engine's stability estimate (viscous term).
+    /// Time step [s]; default half the engine's stability estimate (viscous term).
     #[arg(long, allow_hyphen_values = true)]
     pub time_step: Option<f64>,
     /// Liquid viscosity [Pa·s] (default: the scene's; Table 3:1's 100 mPa·s, as printed;
@@ -40,7 +43,7 @@ pub struct Args {
     /// the default.
     #[arg(long, value_parser = crate::cli::impact::parse_integration)]
     pub viscous_integration: Option<crate::engine::ViscousIntegration>,
-    /// Cap on simulated time \[s\] (default the scene's: 5e-3).
+    /// Cap on simulated time [s] (default the scene's: 5e-3).
     #[arg(long)]
     pub max_time: Option<f64>,
     /// Characterisation JSON (default: OUTPUT with `.json` appended).
@@ -80,6 +83,7 @@ impl Args {
     }
 }
 
+/// Runs `capdem wet` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let dry: AgglomerateFile = crate::impact::run::load_agglomerate_of(&args.dry, BondKind::Dry)?;
     let mut scene = match &args.scene {
