@@ -9,13 +9,21 @@ pub enum InputError {
     /// A numeric value outside its valid range.
     #[error("invalid {field}: {} is outside the valid range {range}", readable(*.value))]
     OutOfRange {
+        /// The field, by its scene or command-line name.
         field: String,
+        /// The value given.
         value: f64,
+        /// The valid range, with its unit (e.g. `(0, inf) Pa`).
         range: String,
     },
     /// A value that cannot be parsed or is otherwise malformed.
     #[error("invalid {field}: {message}")]
-    Malformed { field: String, message: String },
+    Malformed {
+        /// The field, by its scene or command-line name.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
 }
 
 /// A value as a user would type it: plain for ordinary magnitudes, exponent form for very
@@ -30,6 +38,7 @@ fn readable(value: f64) -> String {
 }
 
 impl InputError {
+    /// An [`InputError::OutOfRange`].
     pub fn out_of_range(field: impl Into<String>, value: f64, range: impl Into<String>) -> Self {
         InputError::OutOfRange {
             field: field.into(),

@@ -1,5 +1,5 @@
 //! Materials (thesis Table 3:1) and the effective quantities of a contact pair
-//! (eqs 10, 11 with the spec's corrected G*, eq 58). SI units throughout; the contact
+//! (eqs 10, 11 with its typo corrected, eq 58; docs/model.md §1). SI units throughout; the contact
 //! angle is stored in radians (scene files give it in degrees, see [`crate::scene`]).
 //!
 //! Material parameters are kept apart from per-contact history ([`crate::contact::ContactHistory`]),
@@ -97,7 +97,7 @@ pub struct Interaction {
 
 impl Interaction {
     /// Table 3:1 particle–particle: e = 0.25, μ = 0.17, μ_r = 0.02 (the table gives μ_r for the
-    /// wall only; the spec uses it for particle–particle too).
+    /// wall only; capdem uses it for particle–particle too, docs/model.md §8).
     pub fn table_3_1_particle_particle() -> Self {
         Interaction {
             restitution: 0.25,
@@ -115,6 +115,7 @@ impl Interaction {
         }
     }
 
+    /// Checks every field; `prefix` names the interaction in the error (e.g. `particle_wall`).
     pub fn validate(&self, prefix: &str) -> Result<(), InputError> {
         check(
             &format!("{prefix}.restitution"),
@@ -137,7 +138,7 @@ impl Interaction {
         Ok(())
     }
 
-    /// β = ln e / √(ln²e + π²) (eq 8), ≤ 0; 0 for e = 1.
+    /// β = ln e / √(ln²e + π²) (eq 6), ≤ 0; 0 for e = 1.
     pub fn beta(&self) -> f64 {
         let ln_e = self.restitution.ln();
         ln_e / (ln_e * ln_e + PI * PI).sqrt()
@@ -158,6 +159,8 @@ pub struct Liquid {
 }
 
 impl Liquid {
+    /// Table 3:1's liquid: γ = 0.073 N/m, μ = 0.1 Pa·s as printed; 16 % per bridge and
+    /// H_min = 10⁻³ R* (thesis 3.3.2.1, 3.3.2.2).
     pub fn table_3_1() -> Self {
         Liquid {
             surface_tension: 0.073,
@@ -167,6 +170,7 @@ impl Liquid {
         }
     }
 
+    /// Checks every field; `prefix` names the liquid in the error.
     pub fn validate(&self, prefix: &str) -> Result<(), InputError> {
         check(
             &format!("{prefix}.surface_tension"),
@@ -201,9 +205,13 @@ impl Liquid {
 pub struct Materials {
     /// Particle materials, indexed by `Particles::material`.
     pub particles: Vec<Material>,
+    /// The wall's solid.
     pub wall: Material,
+    /// Restitution and friction of particle–particle contacts.
     pub particle_particle: Interaction,
+    /// Restitution and friction of particle–wall contacts.
     pub particle_wall: Interaction,
+    /// The liquid of wet scenes.
     pub liquid: Liquid,
 }
 
@@ -225,6 +233,7 @@ impl Materials {
         }
     }
 
+    /// Checks every material, interaction and the liquid (1 to 65535 particle materials).
     pub fn validate(&self) -> Result<(), InputError> {
         if self.particles.is_empty() || self.particles.len() > u16::MAX as usize {
             return Err(InputError::out_of_range(
@@ -250,20 +259,24 @@ impl Materials {
 pub struct PairMaterial {
     /// E*, eq 10: 1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j \[Pa\].
     pub e_star: f64,
-    /// G*, eq 11 corrected (spec §3): 1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j \[Pa\].
+    /// G*, eq 11 corrected (docs/model.md §1): 1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j \[Pa\].
     pub g_star: f64,
     /// Interface energy of the pair, eq 58: W = √(W_i W_j) [J/m²].
     pub surface_energy: f64,
     /// Effective contact angle (θ_i + θ_j)/2 \[rad\].
     pub contact_angle: f64,
-    /// Restitution coefficient e and its β (eq 8).
+    /// Restitution coefficient e [-].
     pub restitution: f64,
+    /// β = ln e/√(ln²e + π²) ≤ 0 (eq 6) [-].
     pub beta: f64,
+    /// Sliding friction coefficient μ [-].
     pub friction: f64,
+    /// Rolling friction coefficient μ_r [-].
     pub rolling_friction: f64,
 }
 
 impl PairMaterial {
+    /// The pair of solids `a` and `b` with `interaction`'s coefficients.
     pub fn new(a: &Material, b: &Material, interaction: &Interaction) -> Self {
         let e_star = 1.0
             / ((1.0 - a.poisson_ratio.powi(2)) / a.young_modulus
@@ -293,6 +306,7 @@ pub struct PairTable {
 }
 
 impl PairTable {
+    /// Every pair of `m`'s particle materials, and each with the wall.
     pub fn new(m: &Materials) -> Self {
         let count = m.particles.len();
         let mut particle_particle = Vec::with_capacity(count * count);
@@ -313,10 +327,12 @@ impl PairTable {
         }
     }
 
+    /// The pair of particle materials `a` and `b`.
     pub fn particle_particle(&self, a: u16, b: u16) -> &PairMaterial {
         &self.particle_particle[a as usize * self.count + b as usize]
     }
 
+    /// Particle material `a` against the wall.
     pub fn particle_wall(&self, a: u16) -> &PairMaterial {
         &self.particle_wall[a as usize]
     }

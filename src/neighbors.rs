@@ -15,8 +15,9 @@ pub struct NeighborList {
     /// Candidate pairs (i < j), sorted.
     pub pairs: Vec<(u32, u32)>,
     reference: Vec<Vec3>,
-    /// Interaction range and skin of the last build \[m\].
+    /// Interaction range of the last build \[m\].
     pub range: f64,
+    /// Skin of the last build \[m\]: the list stays valid until a particle moves half of it.
     pub skin: f64,
     /// Number of builds so far.
     pub builds: u64,

@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+/// A 3-vector of f64 (nalgebra), SI units.
 pub type Vec3 = Vector3<f64>;
 
 /// The spheres of a scene. Every `Vec` has the same length; index `i` is particle `i`.
@@ -30,10 +31,12 @@ pub struct Particles {
 }
 
 impl Particles {
+    /// Number of particles.
     pub fn len(&self) -> usize {
         self.radius.len()
     }
 
+    /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.radius.is_empty()
     }

@@ -29,10 +29,15 @@ use std::f64::consts::PI;
 /// Table 3:4 and Fig 3:4 quantities.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Characterisation {
+    /// Dry or wet: which bonds and bond energies are counted.
     pub model: BondKind,
+    /// Number of particles.
     pub particles: usize,
+    /// Total mass \[kg\] (Table 3:4: 0.302 mg).
     pub mass_kg: f64,
+    /// Smallest particle radius \[m\].
     pub radius_min_m: f64,
+    /// Largest particle radius \[m\].
     pub radius_max_m: f64,
     /// Σ particle volume \[m³\].
     pub solid_volume_m3: f64,
@@ -48,6 +53,7 @@ pub struct Characterisation {
     pub bonds: usize,
     /// `coordination_histogram[k]` = particles with k bonds.
     pub coordination_histogram: Vec<usize>,
+    /// Mean coordination number, 2 × bonds / particles.
     pub mean_coordination: f64,
     /// Σ E_bond over the bonds \[J\].
     #[serde(rename = "bond_energy_J")]

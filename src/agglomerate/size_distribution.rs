@@ -10,8 +10,11 @@ use std::f64::consts::PI;
 /// One radius class: radii uniform on [r_min, r_max] \[m\], carrying `mass_share` of the mass.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SizeClass {
+    /// Smallest radius \[m\].
     pub r_min: f64,
+    /// Largest radius \[m\].
     pub r_max: f64,
+    /// Share of the total mass (normalised over the classes).
     pub mass_share: f64,
 }
 
@@ -98,6 +101,7 @@ impl SizeDistribution {
         Self::new(classes).expect("Table 3:3 is valid")
     }
 
+    /// The classes, in order.
     pub fn classes(&self) -> &[SizeClass] {
         &self.classes
     }
@@ -187,6 +191,7 @@ impl SizeDistribution {
 pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;

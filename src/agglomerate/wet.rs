@@ -32,7 +32,9 @@ pub struct WetSettings {
     pub liquid_content: f64,
     /// `None`: [`WET_STEP_FRACTION`] × the engine's estimate.
     pub time_step: Option<f64>,
+    /// When the wetted agglomerate counts as at rest.
     pub rest: RestCriterion,
+    /// Cap on simulated time \[s\].
     pub max_time: f64,
     /// Liquid viscosity μ [Pa·s]; `None`: the dry file's (Table 3:1: 0.1).
     pub viscosity: Option<f64>,
@@ -47,6 +49,7 @@ pub struct WetSettings {
 pub const WET_MAX_STEPS: f64 = 1e8;
 
 impl WetSettings {
+    /// The defaults (the scene's `[wetting]`) at liquid content α_s.
     pub fn new(liquid_content: f64) -> Self {
         WetSettings {
             liquid_content,

@@ -31,8 +31,11 @@ use std::collections::{HashMap, VecDeque};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PointKind {
+    /// At least `min_points` points (itself included) within ε.
     Core,
+    /// Not core, but within ε of a core point: on the edge of its cluster.
     Border,
+    /// Neither: in no cluster.
     Noise,
 }
 
@@ -51,6 +54,7 @@ pub struct Clustering {
 }
 
 impl Clustering {
+    /// Number of clusters (noise excluded).
     pub fn cluster_count(&self) -> usize {
         self.sizes.len()
     }

@@ -12,7 +12,9 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BondKind {
+    /// JKR contacts are the bonds (eqs 66, 68).
     Dry,
+    /// Liquid bridges are the bonds (eqs 59, 69).
     Wet,
 }
 
@@ -109,6 +111,7 @@ impl BondModel {
         }
     }
 
+    /// Dry or wet.
     pub fn kind(&self) -> BondKind {
         match self {
             BondModel::Dry { .. } => BondKind::Dry,

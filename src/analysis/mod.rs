@@ -10,7 +10,7 @@
 //!   one in tension (δ < 0, necking) above the JKR critical separation;
 //! - **wet** (Hertz + pendular bridges): a liquid bridge that exists, whether the particles touch or
 //!   are at a separation below rupture. A Hertz contact without a bridge (a bridge forms at first
-//!   contact, spec §4, so only where no liquid was left to give) is not a bond: wet agglomerates
+//!   contact, docs/model.md §3, so only where no liquid was left to give) is not a bond: wet agglomerates
 //!   have no van der Waals adhesion, their cohesion is the bridges'.
 //!
 //! A *wall contact* is a particle held by the wall in the same sense: an attached JKR wall contact
@@ -83,6 +83,7 @@ impl AnalysisSettings {
         }
     }
 
+    /// Refuses ε ≤ 0, minPts < 1 and non-physical bond-law parameters.
     pub fn validate(&self) -> Result<(), InputError> {
         check("neighbour_radius", self.neighbour_radius, "> 0 m", |x| {
             x > 0.0
@@ -95,39 +96,62 @@ impl AnalysisSettings {
 /// Why an analysis was refused.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnalysisError {
+    /// A settings value out of range.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// The state is empty.
     #[error("state has no particles: the analysis needs at least one")]
     NoParticles,
+    /// A particle array's length differs from the radius array's.
     #[error("particle arrays differ in length: {field} has {len}, radius has {expected}")]
     Inconsistent {
+        /// The array.
         field: &'static str,
+        /// Its length.
         len: usize,
+        /// The number of radii.
         expected: usize,
     },
+    /// A particle with a non-finite value, or a radius or mass ≤ 0.
     #[error("particle {index}: {field} = {value} is not finite and positive as required")]
     BadParticle {
+        /// The particle (0-based).
         index: usize,
+        /// The quantity.
         field: &'static str,
+        /// The value (a non-finite component for vectors).
         value: f64,
     },
+    /// A bond or wall-contact entry names a particle that does not exist.
     #[error("{list}: entry {entry} names particle {index}, valid range 0..{count}")]
     IndexOutOfRange {
+        /// The list (`bonds`, `initial_bonds`, `wall_contacts`).
         list: &'static str,
+        /// The entry's position in it.
         entry: usize,
+        /// The particle index given.
         index: u32,
+        /// The number of particles.
         count: usize,
     },
+    /// A bond from a particle to itself.
     #[error("{list}: entry {entry} bonds particle {index} to itself")]
     SelfBond {
+        /// The list.
         list: &'static str,
+        /// The entry's position in it.
         entry: usize,
+        /// The particle.
         index: u32,
     },
+    /// A bond or wall contact listed twice.
     #[error("{list}: entry {entry} repeats {what}")]
     Duplicate {
+        /// The list.
         list: &'static str,
+        /// The position of the repeat.
         entry: usize,
+        /// What is repeated (`bond 3–7`, `particle 5`).
         what: String,
     },
 }
@@ -404,8 +428,9 @@ pub struct Summary {
     /// Σ ½ m v² of the analysed state \[J\].
     #[serde(rename = "kinetic_energy_J")]
     pub kinetic_energy_j: f64,
-    /// DBSCAN ε \[m\] and minPts used.
+    /// DBSCAN ε used \[m\].
     pub neighbour_radius_m: f64,
+    /// DBSCAN minPts used, the point itself included.
     pub min_points: usize,
 }
 
@@ -444,7 +469,9 @@ impl Summary {
 /// Full result: the summary and the per-particle clustering (for dumps and pictures).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
+    /// The measures of thesis 3.5 (`summary.json`).
     pub summary: Summary,
+    /// The DBSCAN label and kind of every particle.
     pub clustering: Clustering,
 }
 

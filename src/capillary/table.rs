@@ -34,19 +34,28 @@ pub const MAX_TABLE_RATIO: f64 = 10.0;
 /// Why a table file was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
+    /// The file could not be read.
     #[error("cannot read capillary table {path}: {source}")]
     Io {
+        /// The file.
         path: std::path::PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file is not a table's JSON.
     #[error("capillary table {path} is not a table's JSON: {message}")]
     Json {
+        /// The file.
         path: std::path::PathBuf,
+        /// The parser's message.
         message: String,
     },
+    /// The JSON decoded, but its grid or values are inconsistent or out of range.
     #[error("capillary table {path}: {source}")]
     Invalid {
+        /// The file.
         path: std::path::PathBuf,
+        /// What was refused.
         source: InputError,
     },
 }
@@ -94,6 +103,7 @@ impl TableGrid {
 /// The tabulated exact law (see the module doc for the variables).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CapillaryTable {
+    /// The nodes of the four variables.
     pub grid: TableGrid,
     /// Solver settings the table was built with.
     pub tolerance: f64,

@@ -1,7 +1,7 @@
 //! Exact constant-volume pendular liquid bridge: the axisymmetric Young–Laplace equation
 //! without gravity, integrated with GSL (gsl_odeiv2) and closed with GSL root finders.
 //! This is the reference against which the closed forms of [`super::closed_form`] and the
-//! tabulated law of [`super::table`] are judged (issue 3; physics.md sections 4 and 9).
+//! tabulated law of [`super::table`] are judged (issue 3; docs/model.md §3.7).
 //!
 //! # Formulation (signs checked here, not taken from the notes)
 //! Axis x, radius y, arc length s, tangent angle φ of the meridian measured from +x.
@@ -101,6 +101,7 @@ impl Stepper {
 /// Numerical settings of the exact solver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolverOptions {
+    /// GSL ODE stepper.
     pub stepper: Stepper,
     /// Relative (and, in neck units, absolute) local error of the ODE steps; the root finders
     /// are driven to 1 % of it, so results carry errors of a few times `tolerance`.
@@ -206,6 +207,7 @@ impl fmt::Display for BridgeSpec {
 /// Why an exact bridge could not be returned.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum BridgeError {
+    /// An input out of range.
     #[error(transparent)]
     Input(#[from] InputError),
     /// The separation is beyond the fold of the constant-volume family: no bridge exists
@@ -214,25 +216,39 @@ pub enum BridgeError {
         "no stable bridge: separation {separation:e} m exceeds the rupture distance {rupture_distance:e} m ({inputs})"
     )]
     BeyondRupture {
+        /// The separation asked for \[m\].
         separation: f64,
+        /// The fold of this volume and these angles \[m\].
         rupture_distance: f64,
+        /// The inputs.
         inputs: BridgeSpec,
     },
     /// No meridian with a neck between the solids fits these inputs.
     #[error("no bridge with a neck between the solids: {reason} ({inputs})")]
-    NoBridge { reason: String, inputs: BridgeSpec },
+    NoBridge {
+        /// Why none fits.
+        reason: String,
+        /// The inputs.
+        inputs: BridgeSpec,
+    },
     /// A GSL routine returned an error status.
     #[error("GSL returned {status:?} in {stage} ({inputs})")]
     SolverFailed {
+        /// GSL's status.
         status: Value,
+        /// Which step of the solution failed.
         stage: &'static str,
+        /// The inputs.
         inputs: BridgeSpec,
     },
     /// An iteration did not converge within its budget.
     #[error("{stage} did not converge in {iterations} iterations ({inputs})")]
     NotConverged {
+        /// Which iteration.
         stage: &'static str,
+        /// Its budget.
         iterations: usize,
+        /// The inputs.
         inputs: BridgeSpec,
     },
 }
@@ -279,6 +295,7 @@ pub struct Rupture {
     pub neck_radius: f64,
     /// Gorge force at the fold \[N\].
     pub force: f64,
+    /// Number of ODE shots the fold search took.
     pub shots: usize,
 }
 

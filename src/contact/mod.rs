@@ -46,11 +46,13 @@ pub struct Kinematics {
     pub relative_velocity: Vec3,
     /// ω_i − ω_j (wall: ω_i) [rad/s].
     pub relative_angular_velocity: Vec3,
-    /// R* \[m\] and m* \[kg\] (wall: R_i, m_i).
+    /// Reduced radius R* \[m\] (wall: R_i; docs/model.md §1).
     pub reduced_radius: f64,
+    /// Reduced mass m* \[kg\] (wall: m_i).
     pub reduced_mass: f64,
-    /// Radii of the two bodies; `radius_j` is `None` for the wall \[m\].
+    /// Radius of body i \[m\].
     pub radius_i: f64,
+    /// Radius of body j, `None` for the wall \[m\].
     pub radius_j: Option<f64>,
     /// Time step over which history (tangential spring) advances; 0 while only evaluating \[s\].
     pub dt: f64,
@@ -78,8 +80,9 @@ impl Kinematics {
 pub struct Bridge {
     /// Bridge volume V = from_i + from_j \[m³\].
     pub volume: f64,
-    /// Liquid given by body i and by body j (0 for the wall) \[m³\]; returned at rupture.
+    /// Liquid given by body i \[m³\]; returned to it at rupture.
     pub from_i: f64,
+    /// Liquid given by body j (0 for the wall) \[m³\]; returned to it at rupture.
     pub from_j: f64,
     /// Willett rupture separation S_c (eqs 52/53) fixed at formation \[m\].
     pub rupture_distance: f64,
@@ -100,6 +103,7 @@ pub struct ContactHistory {
 }
 
 impl ContactHistory {
+    /// Nothing to remember: not attached and no bridge (the pair can be dropped).
     pub fn is_idle(&self) -> bool {
         !self.attached && self.bridge.is_none()
     }
@@ -116,8 +120,9 @@ pub struct NormalState {
     pub contact_radius: f64,
     /// Normal force that the Coulomb and rolling limits scale with \[N\] (≥ 0).
     pub limit_force: f64,
-    /// Tangent stiffness dF/dδ [N/m] and damping coefficient γ_n [kg/s], for dt estimates.
+    /// Normal stiffness S_n = 2E*a [N/m] (eq 8 with the contact radius), for dt estimates.
     pub stiffness: f64,
+    /// Normal damping coefficient γ_n [kg/s] (eqs 6–9), for dt estimates.
     pub damping: f64,
     /// The contact is in tension: attached at negative overlap (δ < 0, JKR necking). The
     /// tangential and rolling sub-models' `in_tension` options read it.
@@ -130,6 +135,7 @@ pub struct LiquidAccount<'a> {
     pub free: &'a mut [f64],
     /// Liquid each particle gives to one bridge (16 % of its initial surface liquid) \[m³\].
     pub share: &'a [f64],
+    /// Index of body i.
     pub i: usize,
     /// `None` for the wall (which holds and gives no liquid).
     pub j: Option<usize>,
@@ -165,6 +171,8 @@ pub trait NormalModel: SubModel {
 pub trait TangentialModel: SubModel {
     /// Whether it exerts a force at all (false: the law is frictionless).
     const ACTIVE: bool;
+    /// Tangential force on i \[N\], given the normal state `n`; advances the spring in
+    /// `history` by `k.dt`.
     fn tangential(
         &self,
         k: &Kinematics,
@@ -178,6 +186,7 @@ pub trait TangentialModel: SubModel {
 pub trait RollingModel: SubModel {
     /// Whether it exerts a torque at all (false: no rolling resistance).
     const ACTIVE: bool;
+    /// Rolling-resistance torque on i [N·m], given the normal state `n`.
     fn rolling(&self, k: &Kinematics, p: &PairMaterial, n: &NormalState) -> Vec3;
 }
 
@@ -239,12 +248,14 @@ pub struct PairForce {
     pub tangential: Vec3,
     /// Rolling-resistance torque on i [N·m] (−this on j).
     pub rolling_torque: Vec3,
-    /// Stiffness [N/m] and normal damping [kg/s] active in this pair now (dt estimate).
+    /// Normal stiffness active in this pair now [N/m] (dt estimate).
     pub stiffness: f64,
+    /// Normal damping active in this pair now, dashpot and viscous [kg/s] (dt estimate).
     pub damping: f64,
-    /// Viscous (lubrication) part of the damping, normal c_n (included in `damping`) and
-    /// tangential c_t [kg/s]: the engine's [`crate::engine::ViscousIntegration`] needs them.
+    /// Viscous (lubrication) normal damping c_n [kg/s], included in `damping`: the engine's
+    /// [`crate::engine::ViscousIntegration`] needs it.
     pub viscous_normal: f64,
+    /// Viscous tangential damping c_t [kg/s] (F_t = −c_t v_t).
     pub viscous_tangential: f64,
 }
 
@@ -252,10 +263,15 @@ pub struct PairForce {
 /// state), then the bridge and its viscous force (MercuryDPM's order).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Law<N, T, R, B, V> {
+    /// Normal force (Hertz or JKR; docs/model.md §2).
     pub normal: N,
+    /// Tangential force (Mindlin, or none).
     pub tangential: T,
+    /// Rolling resistance (constant torque, or none).
     pub rolling: R,
+    /// Liquid bridge (pendular, or none; docs/model.md §3).
     pub bridge: B,
+    /// Viscous lubrication (Nase, or none).
     pub viscous: V,
 }
 
@@ -267,9 +283,11 @@ pub trait PairLaw: Sync {
     const ADHESIVE: bool;
     /// It forms liquid bridges ([`BridgeModel::BEYOND_CONTACT`]).
     const WET: bool;
-    /// It has a viscous force, a tangential force, a rolling torque (their `ACTIVE`).
+    /// It has a viscous force ([`ViscousModel::ACTIVE`]).
     const VISCOUS: bool;
+    /// It has a tangential force ([`TangentialModel::ACTIVE`]).
     const FRICTION: bool;
+    /// It has a rolling torque ([`RollingModel::ACTIVE`]).
     const ROLLING: bool;
     /// The [`Conventions`] fields it reads: its sub-models' [`SubModel::CONVENTIONS`], those of
     /// the tangential and rolling models (which concern contacts in tension) only where the
@@ -449,11 +467,18 @@ pub type WetHertzBridgeStaticLaw = Law<Hertz, Mindlin, ConstantTorque, PendularB
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LawKind {
+    /// Hertz with restitution damping alone ([`HertzFrictionlessLaw`]).
     HertzFrictionless,
+    /// Dry Hertz–Mindlin with rolling resistance ([`HertzLaw`]).
     Hertz,
+    /// The thesis's dry law: JKR, Mindlin, rolling resistance ([`DryJkrLaw`]).
     DryJkr,
+    /// JKR normal force alone ([`JkrFrictionlessLaw`]).
     JkrFrictionless,
+    /// The thesis's wet law: Hertz–Mindlin, rolling, pendular bridges, Nase lubrication
+    /// ([`WetHertzBridgeLaw`]).
     WetHertzBridge,
+    /// [`LawKind::WetHertzBridge`] without the viscous force ([`WetHertzBridgeStaticLaw`]).
     WetHertzBridgeStatic,
     /// [`LawKind::WetHertzBridge`] whose preset conventions take the bridge force and rupture
     /// from the exact Young–Laplace table ([`LawKind::preset_conventions`]).
@@ -467,6 +492,7 @@ pub enum LawKind {
 }
 
 impl LawKind {
+    /// Every law kind (the JKR variants beside `DryJkr`; not the checkpoint order).
     pub const ALL: [LawKind; 9] = [
         LawKind::HertzFrictionless,
         LawKind::Hertz,
@@ -479,6 +505,7 @@ impl LawKind {
         LawKind::WetHertzExactBridge,
     ];
 
+    /// Its scene name (`dry_jkr`, ...), as serde writes it.
     pub fn name(self) -> &'static str {
         match self {
             LawKind::HertzFrictionless => "hertz_frictionless",
@@ -579,7 +606,9 @@ pub struct Capabilities {
 
 /// Calls `visitor` with the concrete law of `kind`: the one dispatch point.
 pub trait LawVisitor {
+    /// What the visit returns.
     type Output;
+    /// Called once with the concrete law.
     fn visit<L: PairLaw>(self, law: &L) -> Self::Output;
 }
 

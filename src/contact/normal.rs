@@ -69,12 +69,16 @@ impl NormalModel for Hertz {
 ///   δ_c = −(3/4)(π²W²R*/E*²)^{1/3} and F = −(5/9) F_c.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JkrGeometry {
+    /// Reduced radius R* \[m\] (wall: R_i).
     pub reduced_radius: f64,
+    /// Effective modulus E* (eq 10) \[Pa\].
     pub e_star: f64,
+    /// Work of adhesion W of the pair (eq 58) [J/m²].
     pub surface_energy: f64,
 }
 
 impl JkrGeometry {
+    /// The JKR relations of a pair of material `p` and reduced radius R* \[m\].
     pub fn new(p: &PairMaterial, reduced_radius: f64) -> Self {
         JkrGeometry {
             reduced_radius,
@@ -197,8 +201,11 @@ impl JkrGeometry {
 /// ([`NormalState::tension`], [`crate::contact::Mindlin`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Jkr {
+    /// The normal force of the Coulomb and rolling limits (`friction_limit`).
     pub friction_limit: FrictionLimit,
+    /// Whether the dashpot acts at δ < 0 (`dashpot_in_tension`).
     pub dashpot_in_tension: bool,
+    /// Where an attached contact breaks (`jkr_break`).
     pub jkr_break: JkrBreak,
 }
 

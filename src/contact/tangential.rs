@@ -46,6 +46,7 @@ impl TangentialModel for NoFriction {
 ///   Hertz contacts are never in tension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Mindlin {
+    /// Whether it acts while an adhesive contact necks (`tangential_in_tension`).
     pub in_tension: bool,
 }
 
@@ -135,6 +136,7 @@ impl RollingModel for NoRolling {
 /// adhesive contact necks ([`NormalState::tension`]); off, M_r = 0 there.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ConstantTorque {
+    /// Whether it acts while an adhesive contact necks (`tangential_in_tension`).
     pub in_tension: bool,
 }
 
@@ -180,6 +182,7 @@ impl RollingModel for ConstantTorque {
 /// [`ConstantTorque`]'s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ConstantTorqueTwisting {
+    /// Whether it acts while an adhesive contact necks (`tangential_in_tension`).
     pub in_tension: bool,
 }
 

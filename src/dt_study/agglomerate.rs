@@ -75,6 +75,7 @@ pub fn observe(sim: &Simulation, initial: &[(u32, u32)], ke0: f64) -> Observable
 /// One impact run at one dt.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ImpactRun {
+    /// Time step \[s\].
     pub dt: f64,
     /// `None`: stable; otherwise why it was stopped.
     pub unstable: Option<String>,
@@ -85,6 +86,7 @@ pub struct ImpactRun {
     pub kinetic_history: Vec<f64>,
     /// Largest kinetic energy / incident over the run.
     pub max_kinetic_fraction: f64,
+    /// Steps run.
     pub steps: u64,
     /// Wall-clock time of the stepping \[s\].
     pub wall_time: f64,
@@ -232,13 +234,18 @@ pub fn perturb(sim: &mut Simulation) {
 pub struct Ladder {
     /// "dry" or "wet α_s = …".
     pub label: String,
+    /// Number of particles.
     pub particles: usize,
+    /// Bonds at the start of the impact (N0 of eq 63).
     pub initial_bonds: usize,
-    /// Incident kinetic energy \[J\] and Σ E_bond of the initial bonds (eqs 68, 69) \[J\].
+    /// Incident kinetic energy Σ½mv² \[J\].
     pub incident_energy: f64,
+    /// Σ E_bond of the initial bonds (eqs 68, 69) \[J\].
     pub bond_energy: f64,
-    /// The smallest-dt run and its perturbed twin (the chaotic noise floor).
+    /// The smallest-dt run.
     pub reference: ImpactRun,
+    /// The reference with initial velocities perturbed by 1 part in 10⁹: the chaotic noise
+    /// floor.
     pub twin: ImpactRun,
     /// Runs at the larger dts (the first unstable one last, if any).
     pub runs: Vec<ImpactRun>,
@@ -252,12 +259,14 @@ pub struct Ladder {
 }
 
 impl Ladder {
+    /// Errors of each ladder run against the reference.
     pub fn errors(&self) -> Vec<ImpactErrors> {
         self.runs
             .iter()
             .map(|r| impact_errors(r, &self.reference))
             .collect()
     }
+    /// Errors of the twin against the reference: what no dt can be judged below.
     pub fn noise_floor(&self) -> ImpactErrors {
         impact_errors(&self.twin, &self.reference)
     }
@@ -278,6 +287,7 @@ impl Ladder {
 /// Settings of one agglomerate's ladder.
 #[derive(Debug, Clone)]
 pub struct LadderSettings {
+    /// Impact speed [m/s].
     pub velocity: f64,
     /// Gap between the wall and the lowest sphere at t = 0 \[m\].
     pub gap: f64,

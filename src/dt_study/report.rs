@@ -88,10 +88,15 @@ fn error_at(r: &CaseResult, dt: f64) -> f64 {
 /// A run at an extra dt (the printed candidates), with its errors against the reference.
 #[derive(Debug, Clone)]
 pub struct CandidateRun {
+    /// Which candidate (`printed eq-61 candidate`, `capdem eq 61, 1 %`).
     pub label: String,
+    /// Index of the case in the results.
     pub case: usize,
+    /// Time step \[s\].
     pub dt: f64,
+    /// How the run ended ([`super::two_body::Outcome::label`]).
     pub outcome: String,
+    /// The largest relative error against the case's reference run.
     pub error: f64,
 }
 

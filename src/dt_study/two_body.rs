@@ -68,11 +68,14 @@ const STOP_FRACTION: f64 = 0.01;
 /// Collision partner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum Geometry {
+    /// Two equal spheres, head on.
     ParticleParticle,
+    /// A sphere on the wall.
     ParticleWall,
 }
 
 impl Geometry {
+    /// Short label for tables: `pp` or `pw`.
     pub fn label(self) -> &'static str {
         match self {
             Geometry::ParticleParticle => "pp",
@@ -93,7 +96,9 @@ pub enum Model {
 }
 
 impl Model {
+    /// Every model, in table order.
     pub const ALL: [Model; 3] = [Model::Hertz, Model::Jkr, Model::Wet];
+    /// The contact law it runs.
     pub fn law(self) -> LawKind {
         match self {
             Model::Hertz => LawKind::Hertz,
@@ -101,6 +106,7 @@ impl Model {
             Model::Wet => LawKind::WetHertzBridge,
         }
     }
+    /// Short label for tables.
     pub fn label(self) -> &'static str {
         match self {
             Model::Hertz => "hertz",
@@ -113,18 +119,24 @@ impl Model {
 /// One collision: geometry, model, particle radius \[m\], impact normal speed [m/s].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Case {
+    /// Partner: another sphere or the wall.
     pub geometry: Geometry,
+    /// Contact model.
     pub model: Model,
+    /// Particle radius \[m\].
     pub radius: f64,
+    /// Impact normal speed [m/s].
     pub speed: f64,
 }
 
 /// The time scales of a case, each a candidate for what limits the step.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CaseScales {
-    /// Reduced mass m* \[kg\], radius R* \[m\] and modulus E* \[Pa\] of the contact.
+    /// Reduced mass m* of the contact \[kg\].
     pub reduced_mass: f64,
+    /// Reduced radius R* of the contact \[m\].
     pub reduced_radius: f64,
+    /// Effective modulus E* of the contact (eq 10) \[Pa\].
     pub modulus: f64,
     /// Hertz contact time, eq 61 \[s\].
     pub hertz_contact_time: f64,
@@ -169,6 +181,7 @@ impl Case {
         Materials::table_3_1()
     }
 
+    /// Label for tables, e.g. `hertz pw r=11µm v=5.2m/s`.
     pub fn label(&self) -> String {
         format!(
             "{} {} r={:.0}µm v={}m/s",
@@ -179,6 +192,7 @@ impl Case {
         )
     }
 
+    /// The case's time scales.
     pub fn scales(&self) -> CaseScales {
         let materials = self.materials();
         let table = PairTable::new(&materials);
@@ -263,6 +277,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// Short label for tables.
     pub fn label(&self) -> &'static str {
         match self {
             Outcome::Rebound => "rebound",
@@ -270,6 +285,7 @@ impl Outcome {
             Outcome::Unstable(_) => "unstable",
         }
     }
+    /// Whether the run blew up or gained energy.
     pub fn is_unstable(&self) -> bool {
         matches!(self, Outcome::Unstable(_))
     }
@@ -278,7 +294,9 @@ impl Outcome {
 /// One run of one case at one dt.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Run {
+    /// Time step \[s\].
     pub dt: f64,
+    /// How the run ended.
     pub outcome: Outcome,
     /// Rebound speed / impact speed (0 when stuck, NaN when unstable).
     pub restitution: f64,
@@ -294,6 +312,7 @@ pub struct Run {
     /// NaN after the run's end if it was unstable).
     #[serde(skip)]
     pub history: Vec<f64>,
+    /// Steps run.
     pub steps: u64,
     /// Wall-clock time of the run \[s\].
     pub wall_time: f64,
@@ -436,7 +455,9 @@ pub struct Errors {
     pub restitution: f64,
     /// |Δt_contact|/t_ref (0 when neither run's first contact ends).
     pub contact_duration: f64,
+    /// |Δδ_stop|/δ_stop,ref, the overlap when the approach has stopped.
     pub stopping_overlap: f64,
+    /// |Δδ_peak|/δ_peak,ref.
     pub peak_overlap: f64,
     /// max_t |v(t) − v_ref(t)| / v0 on [0, 2 t_c].
     pub history: f64,
@@ -544,7 +565,9 @@ pub fn ladder() -> Vec<f64> {
 /// Everything measured for one case.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct CaseResult {
+    /// The case.
     pub case: Case,
+    /// Its time scales.
     pub scales: CaseScales,
     /// Runs at the ladder's dts, up to and including the first unstable one.
     pub runs: Vec<Run>,

@@ -473,8 +473,9 @@ pub fn check_cg_tolerance(field: &str, tolerance: f64) -> Result<f64, crate::err
     crate::error::check(field, tolerance, "(0, 1e-2]", |t| t > 0.0 && t <= 1e-2)
 }
 
-/// Relative residual at which [`ImplicitSolver::apply_iterative`] stops: the velocity
-/// change is then exact to ~κ·10⁻¹⁰, far below the step's first-order time error.
+/// Relative residual at which the conjugate gradients of the implicit solver
+/// (`ImplicitSolver::apply_iterative`) stop: the velocity change is then exact to ~κ·10⁻¹⁰,
+/// far below the step's first-order time error.
 pub const CG_TOLERANCE: f64 = 1e-10;
 /// Iteration cap of the conjugate gradients (the preconditioned system of a 4000-particle
 /// wet impact at 8.7 ns needs a few dozen).

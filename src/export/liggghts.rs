@@ -25,11 +25,15 @@ use crate::state::Particles;
 /// What to write.
 #[derive(Debug, Clone)]
 pub struct LiggghtsScene<'a> {
+    /// The particles (positions, velocities, radii, masses).
     pub particles: &'a Particles,
+    /// Their materials (one particle material).
     pub materials: &'a Materials,
     /// Liquid content α_s (fraction of particle volume); 0: dry.
     pub liquid_content: f64,
+    /// Time step \[s\].
     pub time_step: f64,
+    /// Steps to run.
     pub steps: u64,
 }
 

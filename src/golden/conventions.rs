@@ -11,16 +11,20 @@ use super::data::Printed;
 /// One combination of conventions and its value for each printed row.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Reading {
+    /// The combination, as the report names it.
     pub name: String,
+    /// Its value for each printed row, in row order.
     pub values: Vec<f64>,
 }
 
 /// Outcome of a search.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SearchResult {
+    /// Number of readings tried.
     pub tried: usize,
     /// Rows reproduced by the best readings, out of `rows`.
     pub best_hits: usize,
+    /// Printed rows.
     pub rows: usize,
     /// Best readings (all with `best_hits`), most accurate first.
     pub best: Vec<Reading>,
@@ -29,9 +33,11 @@ pub struct SearchResult {
 }
 
 impl SearchResult {
+    /// Whether the best readings reproduce every printed row.
     pub fn reproduces_all(&self) -> bool {
         self.best_hits == self.rows
     }
+    /// The most accurate of the best readings.
     pub fn first(&self) -> &Reading {
         &self.best[0]
     }

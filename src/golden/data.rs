@@ -10,8 +10,11 @@ use std::collections::BTreeMap;
 /// A golden data file of the generic form: title, source, a list of printed values.
 #[derive(Debug, Clone, Deserialize)]
 pub struct PrintedFile {
+    /// The table's title, for reports.
     pub title: String,
+    /// Where in the thesis the values are printed (section, table, lines of the text).
     pub source: String,
+    /// The printed values, in file order.
     #[serde(rename = "value")]
     pub values: Vec<PrintedEntry>,
 }
@@ -19,30 +22,40 @@ pub struct PrintedFile {
 /// One printed value.
 #[derive(Debug, Clone, Deserialize)]
 pub struct PrintedEntry {
+    /// Unique key, e.g. `rupture_over_r/0.01%/44-11`.
     pub key: String,
+    /// Human-readable name, where the file gives one (Table 3:1).
     #[serde(default)]
     pub label: Option<String>,
+    /// Which quantity the value is (e.g. `delta_f`, `tabor`), where a file holds several.
     #[serde(default)]
     pub quantity: Option<String>,
     /// The number as printed (without typos; the verbatim text is in `as_printed`).
     pub printed: String,
+    /// The printed unit (`-` for none).
     pub unit: String,
     /// Factor from the printed unit to SI (Table 3:1 only).
     #[serde(default)]
     pub si: Option<f64>,
+    /// Liquid content of the row, in percent of particle volume (Appendix A).
     #[serde(default)]
     pub liquid_content_percent: Option<f64>,
+    /// Particle radii of the row \[µm\] (one for a wall, two for a pair).
     #[serde(default)]
     pub radii_um: Option<Vec<f64>>,
+    /// Which pair the value is for (`particle-particle` or `particle-wall`).
     #[serde(default)]
     pub pair: Option<String>,
+    /// The verbatim printed text where it differs from `printed` (a typo).
     #[serde(default)]
     pub as_printed: Option<String>,
+    /// The verbatim printed unit where it differs from `unit` (e.g. "nn" for nm).
     #[serde(default)]
     pub as_printed_unit: Option<String>,
 }
 
 impl PrintedEntry {
+    /// `printed` as a number with its precision (panics if it is not one).
     pub fn number(&self) -> Printed {
         Printed::parse(&self.printed)
             .unwrap_or_else(|| panic!("golden value {} is not a number", self.key))
@@ -52,13 +65,16 @@ impl PrintedEntry {
 /// A printed number and its precision: half a unit in its last printed digit.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Printed {
+    /// The text as printed, trimmed.
     pub text: String,
+    /// Its value.
     pub value: f64,
     /// One unit in the last printed digit (0.001 for "0.366", 1 for "65").
     pub last_digit: f64,
 }
 
 impl Printed {
+    /// Parses a printed number; `None` if it is not one.
     pub fn parse(text: &str) -> Option<Self> {
         let t = text.trim();
         let value: f64 = t.parse().ok()?;
@@ -141,6 +157,7 @@ pub fn load(name: &str) -> PrintedFile {
 }
 
 impl PrintedFile {
+    /// The entry of `key` (panics if the file lacks it: the files are compiled in).
     pub fn get(&self, key: &str) -> &PrintedEntry {
         self.values
             .iter()
@@ -152,42 +169,64 @@ impl PrintedFile {
 /// Table 3:3 as printed.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SizeTable {
+    /// The table's title, for reports.
     pub title: String,
+    /// Where in the thesis it is printed.
     pub source: String,
+    /// Particles of the agglomerate (4000).
     pub total_particles: usize,
+    /// The five radius classes of Table 3:3.
     #[serde(rename = "class")]
     pub classes: Vec<SizeTableClass>,
+    /// The two ATD radius ranges of Table 3:2.
     #[serde(rename = "atd_range")]
     pub atd_ranges: Vec<AtdRange>,
+    /// The share of particles above 35 µm printed in 3.5.
     pub share_above: ShareAbove,
 }
 
 /// A printed number share of particles above a radius.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ShareAbove {
+    /// The radius \[µm\].
     pub radius_um: f64,
+    /// The printed share of particles above it [%].
     pub printed_percent: String,
 }
 
+/// One radius class of Table 3:3, its cells as printed.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SizeTableClass {
+    /// Smallest radius \[µm\].
     pub r_min_um: f64,
+    /// Largest radius \[µm\].
     pub r_max_um: f64,
+    /// Cumulative mass probability [%].
     pub cumulative_percent: String,
+    /// Mass probability of the class [%].
     pub range_percent: String,
+    /// Particles of the class out of 4000.
     pub particles: String,
+    /// Particles had the ATD shares of Table 3:2 been used.
     pub particles_unshifted: String,
 }
 
+/// One radius range of Table 3:2 (Arizona test dust), its cells as printed.
 #[derive(Debug, Clone, Deserialize)]
 pub struct AtdRange {
+    /// Smallest radius \[µm\].
     pub r_min_um: f64,
+    /// Largest radius \[µm\].
     pub r_max_um: f64,
+    /// Cumulative mass probability [%].
     pub cumulative_percent: String,
+    /// Mass probability of the range [%].
     pub mass_percent: String,
+    /// Relative mass probability within 11–44 µm [%].
     pub relative_mass_percent: String,
 }
 
+/// Table 3:3 and Table 3:2 as printed (`golden/table_3_3_size_distribution.toml`).
 pub fn size_table() -> SizeTable {
     toml::from_str(text("table_3_3_size_distribution.toml"))
         .expect("golden/table_3_3_size_distribution.toml")
@@ -197,19 +236,31 @@ pub fn size_table() -> SizeTable {
 /// `material.rs` defaults are unified with these by the lead).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Materials {
+    /// Particle Young's modulus \[Pa\].
     pub particle_modulus: f64,
+    /// Wall Young's modulus \[Pa\].
     pub wall_modulus: f64,
+    /// Particle Poisson's ratio [-].
     pub particle_poisson: f64,
+    /// Wall Poisson's ratio [-].
     pub wall_poisson: f64,
+    /// Particle density [kg/m³].
     pub density: f64,
+    /// Particle interface energy W [J/m²].
     pub particle_energy: f64,
+    /// Wall interface energy W [J/m²].
     pub wall_energy: f64,
+    /// Contact angle \[rad\].
     pub contact_angle: f64,
+    /// Surface tension [N/m].
     pub surface_tension: f64,
+    /// Viscosity [Pa·s] (as printed, 100 mPa·s).
     pub viscosity: f64,
+    /// Equilibrium separation D0 of the Tabor number \[m\] (1.65 Å).
     pub d0: f64,
 }
 
+/// Table 3:1 in SI, from `golden/table_3_1_materials.toml`.
 pub fn materials() -> Materials {
     let f = load("table_3_1_materials.toml");
     let si = |k: &str| {
@@ -237,11 +288,15 @@ pub fn materials() -> Materials {
 /// "-" (none reported) and "*" (not simulated) are kept as text.
 #[derive(Debug, Clone)]
 pub struct CsvTable {
+    /// The file's `#` comment lines, joined.
     pub header_comment: String,
+    /// Column names, from the header line.
     pub columns: Vec<String>,
+    /// One map from column name to cell per row.
     pub rows: Vec<BTreeMap<String, String>>,
 }
 
+/// Loads the chapter-4 CSV file `name` (panics on a malformed file: it is compiled in).
 pub fn csv_table(name: &str) -> CsvTable {
     let mut comment = Vec::new();
     let mut lines = text(name).lines().filter(|l| {

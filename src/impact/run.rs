@@ -51,6 +51,7 @@ pub struct ImpactSettings {
     pub velocity: f64,
     /// Initial gap between the wall and the lowest sphere surface \[m\].
     pub gap: f64,
+    /// Fixed time step of the run \[s\].
     pub time_step: f64,
     /// Steps between analysis samples.
     pub sample_every: u64,
@@ -58,6 +59,7 @@ pub struct ImpactSettings {
     pub dump_every: u64,
     /// Samples between checkpoints (0: none).
     pub checkpoint_every: u64,
+    /// When the run has reached its plateau.
     pub stopping: StoppingRule,
     /// Time integration of the viscous lubrication damping (wet laws).
     pub viscous_integration: ViscousIntegration,
@@ -131,18 +133,27 @@ pub fn default_stopping(radius: f64, gap: f64, velocity: f64) -> StoppingRule {
 /// All a resumed run needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ImpactCheckpoint {
+    /// File format version ([`IMPACT_CHECKPOINT_VERSION`]).
     pub version: u32,
+    /// The impact's settings.
     pub settings: ImpactSettings,
+    /// Dry or wet: which bond laws the analysis uses.
     pub kind: BondKind,
+    /// Law, conventions, materials, wall and time step of the simulation.
     pub config: SimConfig,
+    /// Particles, contacts and clock at the checkpoint.
     pub state: SimulationState,
+    /// Bonds at the start of the impact (N0 of eq 63), 0-based particle indices.
     pub initial_bonds: Vec<(u32, u32)>,
+    /// Σ ½mv² at the start of the impact (numerator of eq 67) \[J\].
     pub incident_kinetic_energy: f64,
+    /// The stopping rule's history of samples so far.
     pub samples: Vec<Sample>,
     /// Time series rows written so far (without header).
     pub rows: Vec<String>,
     /// Samples taken so far.
     pub sample_count: u64,
+    /// Liquid content α_s of the agglomerate (0 for dry) [-].
     pub liquid_content: f64,
     /// The resolved scene of the run, as TOML ([`Scene::to_toml`]).
     pub scene: String,
@@ -196,13 +207,16 @@ pub fn write_scene(dir: &Path, scene: &str) -> Result<(), Box<dyn std::error::Er
 /// A time step run above the engine's stable estimate on the user's explicit request.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForcedTimeStep {
+    /// The step that was run \[s\].
     pub time_step: f64,
+    /// The engine's stable estimate it exceeded \[s\].
     pub stable_estimate: f64,
 }
 
 /// How a finished run ended, kept in its last checkpoint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FinishedRun {
+    /// Why the run stopped.
     pub verdict: Verdict,
     /// summary.json, byte for byte.
     pub summary_json: String,
@@ -211,6 +225,7 @@ pub struct FinishedRun {
 /// A run stopped by a physics guard.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GuardError {
+    /// The tracked energy grew by more than the tolerance: the step is too large.
     #[error(
         "energy gain at step {step} (t = {time:e} s): the tracked energy (kinetic + contact \
          elastic/adhesive) is {gain:.4} of the incident kinetic energy above its start, beyond \
@@ -218,18 +233,26 @@ pub enum GuardError {
          estimate now {stable_time_step:e} s)"
     )]
     EnergyGain {
+        /// Step at which it was found.
         step: u64,
+        /// Simulated time then \[s\].
         time: f64,
+        /// Growth of the tracked energy since the start, over the incident kinetic energy.
         gain: f64,
+        /// The allowed growth, same units.
         tolerance: f64,
+        /// The run's time step \[s\].
         time_step: f64,
+        /// The engine's stable estimate then \[s\].
         stable_time_step: f64,
     },
 }
 
 /// A running impact.
 pub struct Impact {
+    /// The simulation being stepped.
     pub sim: Simulation,
+    /// Everything else a resumed run needs, kept current (saved as the checkpoint).
     pub ck: ImpactCheckpoint,
     analysis: AnalysisSettings,
 }
@@ -237,8 +260,11 @@ pub struct Impact {
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImpactOutcome {
+    /// Why the run stopped.
     pub verdict: Verdict,
+    /// The analysis of the final state (summary.json).
     pub analysis: Analysis,
+    /// Particles held by the wall at the end.
     pub wall_contacts: Vec<u32>,
 }
 
@@ -463,6 +489,7 @@ impl Impact {
         Ok(())
     }
 
+    /// The impact's settings.
     pub fn settings(&self) -> &ImpactSettings {
         &self.ck.settings
     }
@@ -677,17 +704,29 @@ impl Impact {
 /// Why a saved agglomerate or impact checkpoint was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
+    /// The file could not be read or decoded.
     #[error(transparent)]
     Checkpoint(#[from] checkpoint::CheckpointError),
+    /// The file is a capdem file of another kind.
     #[error("{path} is {found}, but {expected} is needed here{hint}")]
     WrongKind {
+        /// The file.
         path: PathBuf,
+        /// What it is.
         found: String,
+        /// What was needed.
         expected: String,
+        /// What to run instead (empty, or starting with "; ").
         hint: String,
     },
+    /// The file decoded, but its content is inconsistent or out of range.
     #[error("{path}: {source}")]
-    Invalid { path: PathBuf, source: InputError },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What was refused.
+        source: InputError,
+    },
 }
 
 impl LoadError {
@@ -933,7 +972,9 @@ pub fn decode_checkpoint(path: &Path, bytes: &[u8]) -> Result<ImpactCheckpoint, 
 /// What a capdem checkpoint file holds.
 #[derive(Debug, Clone)]
 pub enum SavedState {
+    /// A formed or wetted agglomerate.
     Agglomerate(Box<AgglomerateFile>),
+    /// An impact checkpoint.
     Impact(Box<ImpactCheckpoint>),
 }
 

@@ -20,6 +20,7 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The stopping rule's parameters (the module doc gives the rule).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StoppingRule {
     /// Simulated time before the plateau test applies \[s\].
@@ -39,9 +40,13 @@ pub struct StoppingRule {
 /// One sample of the observables the rule watches.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
+    /// Simulated time \[s\].
     pub time: f64,
+    /// Capture ratio (eq 65).
     pub capture_ratio: f64,
+    /// Damage ratio (eq 63).
     pub damage_ratio: f64,
+    /// Σ½mv² of the particles \[J\].
     pub kinetic_energy: f64,
     /// Fragmented particles (DBSCAN) over all particles.
     pub fragmented_fraction: f64,
@@ -58,12 +63,14 @@ pub struct Criterion {
     pub value: f64,
     /// The limit the value must not exceed (`min_time`: must reach).
     pub limit: f64,
+    /// Whether the criterion holds.
     pub met: bool,
 }
 
 /// How the rule judged the last sample, and why: what summary.json reports as `stopping`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Assessment {
+    /// The rule's decision.
     pub verdict: Verdict,
     /// Every criterion (empty before the first window has passed).
     pub criteria: Vec<Criterion>,
@@ -80,8 +87,10 @@ impl Assessment {
     }
 }
 
+/// What the rule decides at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
+    /// Not yet at the plateau: run on.
     Continue,
     /// The observables have reached their plateau.
     Converged,

@@ -22,31 +22,57 @@ const MAGIC: &[u8; 8] = b"CAPDEMCK";
 pub const FORMAT_VERSION: u32 = 1;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 
+/// Why a checkpoint could not be written or read.
 #[derive(Debug, Error)]
 pub enum CheckpointError {
+    /// The file could not be read or written.
     #[error("cannot read or write checkpoint {path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file does not start with capdem's magic bytes.
     #[error("{path} is not a capdem checkpoint (bad magic bytes)")]
-    Foreign { path: PathBuf },
+    Foreign {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A checkpoint of another format version ([`FORMAT_VERSION`]).
     #[error("{path} has checkpoint format version {found}; this capdem reads version {expected}")]
     Version {
+        /// The file.
         path: PathBuf,
+        /// Its version.
         found: u32,
+        /// The version this build reads.
         expected: u32,
     },
+    /// The payload is shorter than the header says.
     #[error("{path} is truncated: header says {expected} payload bytes, file holds {found}")]
     Truncated {
+        /// The file.
         path: PathBuf,
+        /// Payload length the header gives, in bytes.
         expected: u64,
+        /// Payload length the file holds, in bytes.
         found: u64,
     },
+    /// The payload's FNV-1a checksum does not match the header's.
     #[error("{path} is corrupted: payload checksum mismatch")]
-    Corrupted { path: PathBuf },
+    Corrupted {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The payload passed its checksum but does not decode (or exceeds the decode limit).
     #[error("{path}: cannot decode checkpoint payload: {message}")]
-    Decode { path: PathBuf, message: String },
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
 }
 
 /// FNV-1a, 64 bit: detects corruption, not tampering.

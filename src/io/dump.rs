@@ -63,13 +63,23 @@ pub const DUMP_FORMAT_VERSION: u32 = 1;
 /// Why a dump could not be read.
 #[derive(Debug, Error)]
 pub enum DumpError {
+    /// The file could not be read.
     #[error("cannot read dump {path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// A line that is not what the format needs there.
     #[error("dump line {line}: {message}")]
-    Parse { line: usize, message: String },
+    Parse {
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// No `ITEM: TIMESTEP` at all.
     #[error("dump has no frame: expected 'ITEM: TIMESTEP'")]
     Empty,
 }
@@ -77,6 +87,7 @@ pub enum DumpError {
 /// Metadata of the `ITEM: CAPDEM` section.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DumpMeta {
+    /// Dry or wet bond laws for the analysis.
     pub model: Option<BondKind>,
     /// Σ½mv² at impact start \[J\].
     pub incident_kinetic_energy: Option<f64>,
@@ -89,11 +100,13 @@ pub struct DumpMeta {
 /// One frame of a dump, owned (what the reader returns).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DumpFrame {
+    /// Step number (`ITEM: TIMESTEP`).
     pub timestep: u64,
     /// Simulated time \[s\].
     pub time: Option<f64>,
     /// Atom ids, sorted ascending; particle `i` has id `ids[i]`.
     pub ids: Vec<u64>,
+    /// The particles, in id order.
     pub particles: Particles,
     /// Fragment labels as written (informational; the analysis recomputes them).
     pub fragment: Option<Vec<u32>>,
@@ -103,6 +116,7 @@ pub struct DumpFrame {
     pub bonds: Option<Vec<(u32, u32)>>,
     /// Bonds at impact start (0-based); `None` when the dump has no `ITEM: INITIAL BONDS`.
     pub initial_bonds: Option<Vec<(u32, u32)>>,
+    /// The `ITEM: CAPDEM` section.
     pub meta: DumpMeta,
 }
 
@@ -137,14 +151,21 @@ impl DumpFrame {
 /// Particle `i` is written with id `i + 1`.
 #[derive(Debug, Clone, Copy)]
 pub struct DumpView<'a> {
+    /// Step number.
     pub timestep: u64,
+    /// Simulated time \[s\], if known.
     pub time: Option<f64>,
+    /// The particles.
     pub particles: &'a Particles,
     /// Fragment label per particle; written as 0 when `None`.
     pub fragment: Option<&'a [u32]>,
+    /// Particles held by the wall (0-based).
     pub wall_contacts: &'a [u32],
+    /// Current bonds (0-based).
     pub bonds: &'a [(u32, u32)],
+    /// Bonds at impact start (0-based).
     pub initial_bonds: &'a [(u32, u32)],
+    /// The `ITEM: CAPDEM` section.
     pub meta: &'a DumpMeta,
 }
 

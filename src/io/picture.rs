@@ -17,9 +17,11 @@ pub struct PictureOptions {
     pub wall_normal: Vec3,
     /// A point on the wall plane \[m\]; the side view draws the wall there. `None`: origin, no wall line.
     pub wall_point: Option<Vec3>,
+    /// Title drawn above the two views.
     pub title: String,
-    /// Picture size \[px\].
+    /// Picture width \[px\].
     pub width: u32,
+    /// Picture height \[px\].
     pub height: u32,
 }
 

@@ -17,24 +17,46 @@ pub const LIB_ENV: &str = "CAPDEM_LAMMPS_LIB";
 /// Why LAMMPS could not be used.
 #[derive(Debug, Error)]
 pub enum LammpsError {
+    /// No library file at the path.
     #[error(
         "LAMMPS library not found at {path}: run scripts/ensure-lammps.sh, or set {LIB_ENV} to a liblammps.so with the GRANULAR package"
     )]
-    NotFound { path: PathBuf },
+    NotFound {
+        /// Where it was looked for.
+        path: PathBuf,
+    },
+    /// The file exists but the dynamic loader refused it.
     #[error(
         "cannot load the LAMMPS library {path}: {message} (scripts/ensure-lammps.sh installs it and its MPICH runtime; without root, put its lib folder on LD_LIBRARY_PATH)"
     )]
-    Load { path: PathBuf, message: String },
-    #[error("LAMMPS library {path} lacks the C function {symbol}: {message}")]
-    Symbol {
+    Load {
+        /// The library file.
         path: PathBuf,
-        symbol: &'static str,
+        /// The loader's message.
         message: String,
     },
+    /// The library lacks a function of LAMMPS's C interface.
+    #[error("LAMMPS library {path} lacks the C function {symbol}: {message}")]
+    Symbol {
+        /// The library file.
+        path: PathBuf,
+        /// The missing function.
+        symbol: &'static str,
+        /// The loader's message.
+        message: String,
+    },
+    /// `lammps_open_no_mpi` returned null.
     #[error("LAMMPS could not be started (lammps_open_no_mpi returned null)")]
     Open,
+    /// LAMMPS reported an error on a command.
     #[error("LAMMPS refused `{command}`: {message}")]
-    Command { command: String, message: String },
+    Command {
+        /// The command (or block of commands) given.
+        command: String,
+        /// LAMMPS's error message.
+        message: String,
+    },
+    /// A scene or a value read back that capdem cannot map or use.
     #[error("LAMMPS: {0}")]
     Data(String),
 }
@@ -108,6 +130,7 @@ impl Lammps {
         Self::open_at(&library_path())
     }
 
+    /// As [`Self::open`], with the library at `path`.
     pub fn open_at(path: &Path) -> Result<Self, LammpsError> {
         if !path.exists() {
             return Err(LammpsError::NotFound {

@@ -131,6 +131,7 @@ impl RadiusClasses {
         }
     }
 
+    /// Number of classes (LAMMPS atom types).
     pub fn count(&self) -> usize {
         self.radius.len()
     }
@@ -139,13 +140,19 @@ impl RadiusClasses {
 /// The LAMMPS input lines of one capdem law and material set.
 #[derive(Debug, Clone)]
 pub struct Mapping {
+    /// capdem's law.
     pub law: LawKind,
+    /// capdem's materials (one particle material).
     pub materials: Materials,
+    /// The atom types and the radius each is calibrated at.
     pub classes: RadiusClasses,
+    /// Particle density [kg/m³].
     pub density: f64,
 }
 
 impl Mapping {
+    /// The mapping of `law` and `materials`; refuses a law LAMMPS cannot run or more than
+    /// one particle material.
     pub fn new(law: LawKind, materials: Materials, classes: RadiusClasses) -> Result<Self, String> {
         supported(law)?;
         if materials.particles.len() != 1 {

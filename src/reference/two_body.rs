@@ -40,15 +40,21 @@ pub enum Convention {
 /// One row of the cross-check table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CrossRow {
+    /// What is compared (law, geometry and quantity).
     pub check: String,
+    /// Unit of both values.
     pub unit: &'static str,
+    /// capdem's value.
     pub capdem: f64,
+    /// LAMMPS's value.
     pub lammps: f64,
     /// LAMMPS/capdem that the equations predict.
     pub expected_ratio: f64,
     /// Bound on |LAMMPS/(capdem · expected_ratio) − 1|.
     pub tolerance: f64,
+    /// Whether both codes run the same equations here.
     pub convention: Convention,
+    /// Why the expected ratio and the tolerance are what they are.
     pub basis: String,
     /// The conventions capdem ran with: its law preset's (`as_stated`) or `lammps_matched`.
     pub capdem_conventions: ConventionsPreset,
@@ -60,6 +66,7 @@ impl CrossRow {
         self.lammps / (self.capdem * self.expected_ratio) - 1.0
     }
 
+    /// The difference is finite and within the tolerance.
     pub fn passed(&self) -> bool {
         let d = self.relative_difference();
         d.is_finite() && d.abs() <= self.tolerance
@@ -143,11 +150,15 @@ fn reduced(wall: bool) -> (f64, f64) {
 /// The LAMMPS side of a two-body scene: body 1 at the origin and body 2 on +x (pair), or body
 /// 1 above the wall z = 0 (wall); bodies at rest, surface gap `gap`.
 pub struct LammpsTwoBody {
+    /// The LAMMPS instance holding the scene.
     pub lmp: Lammps,
+    /// Body 1 against the wall (else two bodies).
     pub wall: bool,
 }
 
 impl LammpsTwoBody {
+    /// Sets up the scene for `law` and materials `m` at surface gap `gap` \[m\] and time
+    /// step `dt` \[s\]; `integrate` adds `fix nve/sphere`.
     pub fn new(
         law: LawKind,
         m: &Materials,
@@ -928,8 +939,11 @@ fn hertz_static(rows: &mut Vec<CrossRow>) -> Result<(), LammpsError> {
 /// Everything the two-body cross-check measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct TwoBodyReport {
+    /// LAMMPS's version number (e.g. 20250722).
     pub lammps_version: i32,
+    /// The library file that was loaded.
     pub lammps_library: String,
+    /// Rows with a predicted ratio and a tolerance.
     pub rows: Vec<CrossRow>,
     /// Approximate mappings without a predicted difference: both values, no tolerance.
     pub measured_only: Vec<CrossRow>,

@@ -23,14 +23,17 @@ pub const DT_FRACTION: f64 = 0.01;
 pub struct PairQuantities {
     /// Which pair: `r_min-r_min`, `r_max-r_max`, `r_min-wall`, `r_max-wall`.
     pub pair: String,
-    /// R* \[m\], E* (eq 10) \[Pa\] and W (eq 58) [J/m²].
+    /// Reduced radius R* \[m\].
     pub reduced_radius_m: f64,
+    /// Effective modulus E* (eq 10) \[Pa\].
     pub effective_modulus_pa: f64,
+    /// Work of adhesion of the pair W = √(W_i W_j) (eq 58) [J/m²].
     pub work_of_adhesion_j_per_m2: f64,
     /// Tabor number (R*W²/(E*²D0³))^{1/3} [-]: JKR applies above about 3.
     pub tabor_number: f64,
-    /// JKR pull-off force (3/2)πWR* (eq 14) \[N\] and equilibrium radius a0 (eq 15) \[m\].
+    /// JKR pull-off force (3/2)πWR* (eq 14) \[N\].
     pub pull_off_force_n: f64,
+    /// JKR equilibrium contact radius a0 (eq 15, with its cube root) \[m\].
     pub equilibrium_radius_m: f64,
     /// Dry bond energy 0.6πa0²W (eq 68) \[J\]; pairs only.
     pub dry_bond_energy_j: Option<f64>,
@@ -38,10 +41,11 @@ pub struct PairQuantities {
     pub capillary_force_n: f64,
     /// Wet bond energy (eq 69) \[J\]; pairs only.
     pub wet_bond_energy_j: Option<f64>,
-    /// Hertz contact time (eq 61) at the reference speed \[s\], and 1 % of the limiting time
-    /// scale, dry and wet (with the viscous relaxation m*/c) \[s\].
+    /// Hertz contact time (eq 61) at the reference speed \[s\].
     pub hertz_contact_time_s: f64,
+    /// 1 % of the limiting dry time scale (eq 61 or the oscillator period) \[s\].
     pub dt_candidate_dry_s: f64,
+    /// 1 % of the limiting wet time scale, the viscous relaxation m*/c included \[s\].
     pub dt_candidate_wet_s: f64,
 }
 

@@ -45,11 +45,17 @@ pub enum SceneError {
     Input {
         /// 1-based line of the offending key, when the scene came from a file.
         line: Option<usize>,
+        /// The field, value and valid range that were refused.
         error: InputError,
     },
     /// The scene file could not be read.
     #[error("cannot read scene file {path}: {message}")]
-    Read { path: String, message: String },
+    Read {
+        /// The path as given.
+        path: String,
+        /// The operating system's reason.
+        message: String,
+    },
 }
 
 impl From<InputError> for SceneError {
@@ -177,13 +183,26 @@ pub struct ConventionsSpec {
     /// A named set of conventions (`lammps_matched`: LAMMPS's granular `jkr` break and
     /// friction limit).
     pub preset: Option<ConventionsPreset>,
+    /// JKR: the normal force of the sliding and rolling limits
+    /// ([`Conventions::friction_limit`]; docs/model.md §5).
     pub friction_limit: Option<FrictionLimit>,
+    /// JKR: whether the normal dashpot acts at negative overlap
+    /// ([`Conventions::dashpot_in_tension`]).
     pub dashpot_in_tension: Option<bool>,
+    /// JKR: whether the tangential spring and the rolling torque act at negative overlap
+    /// ([`Conventions::tangential_in_tension`]).
     pub tangential_in_tension: Option<bool>,
+    /// JKR: where an attached contact breaks ([`Conventions::jkr_break`]).
     pub jkr_break: Option<JkrBreak>,
+    /// Wet: whether the viscous force acts while the solids overlap, at H_min
+    /// ([`Conventions::viscous_in_overlap`]).
     pub viscous_in_overlap: Option<bool>,
+    /// Wet: the radius R of the in-contact force 2πRγ cos θ, eq 60
+    /// ([`Conventions::contact_force_radius`]).
     pub contact_force_radius: Option<ContactForceRadius>,
+    /// Wet: the capillary force across a gap ([`Conventions::bridge_force`]).
     pub bridge_force: Option<BridgeForce>,
+    /// Wet: the rupture distance ([`Conventions::bridge_rupture`]).
     pub bridge_rupture: Option<BridgeRupture>,
 }
 
@@ -307,6 +326,7 @@ pub struct FormationSpec {
     pub time_step: Option<f64>,
     /// Cap on each stage's simulated time \[s\].
     pub max_stage_time: f64,
+    /// When the forming agglomerate counts as at rest.
     pub rest: RestCriterion,
 }
 
@@ -342,6 +362,7 @@ pub struct WettingSpec {
     pub viscous_integration: ViscousIntegration,
     /// Cap on simulated time \[s\].
     pub max_time: f64,
+    /// When the wetted agglomerate counts as at rest.
     pub rest: RestCriterion,
 }
 
@@ -435,6 +456,7 @@ pub struct ImpactSpec {
     pub checkpoint_every: u64,
     /// Fixed time cap instead of the stopping rule's \[s\].
     pub max_time: Option<f64>,
+    /// When the impact has reached its plateau (thesis 3.4: "until asymptotic values").
     pub stopping: StoppingSpec,
 }
 
@@ -500,31 +522,43 @@ pub struct Scene {
     /// volume [-].
     #[serde(default)]
     pub liquid_content: Option<f64>,
+    /// The law presets of formation, dry and wet runs.
     #[serde(default)]
     pub laws: LawsSpec,
+    /// The modelling conventions the thesis does not print (docs/model.md §5).
     #[serde(default)]
     pub conventions: ConventionsSpec,
     /// Particle materials (the pipeline uses the first).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub particle_materials: Vec<MaterialSpec>,
+    /// The wall's solid (Table 3:1: glass).
     #[serde(default)]
     pub wall_material: MaterialSpec,
+    /// Restitution and friction of particle–particle contacts.
     #[serde(default)]
     pub particle_particle: InteractionSpec,
+    /// Restitution and friction of particle–wall contacts.
     #[serde(default)]
     pub particle_wall: InteractionSpec,
+    /// The liquid of wet scenes.
     #[serde(default)]
     pub liquid: LiquidSpec,
+    /// The particle radii (default: Table 3:3).
     #[serde(default)]
     pub size_distribution: SizeDistributionSpec,
+    /// Formation of the dry agglomerate.
     #[serde(default)]
     pub formation: FormationSpec,
+    /// Wetting of the dry agglomerate.
     #[serde(default)]
     pub wetting: WettingSpec,
+    /// The wall impact.
     #[serde(default)]
     pub impact: ImpactSpec,
+    /// Explicit-particle scenes: the wall, if any.
     #[serde(default)]
     pub wall: Option<WallSpec>,
+    /// Explicit-particle scenes: the particles.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub particles: Vec<ParticleSpec>,
 }
@@ -548,7 +582,7 @@ fn vector(field: &str, v: &[f64]) -> Result<Vec3, InputError> {
 
 impl Scene {
     /// The thesis's scene, every key set (Tables 3:1, 3:3; thesis 3.3, 3.4 and capdem's choices
-    /// where it prints none: see [`reference`]).
+    /// where it prints none: see [`mod@reference`]).
     pub fn thesis() -> Self {
         let m = Materials::table_3_1();
         let l = m.liquid;

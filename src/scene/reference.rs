@@ -591,7 +591,9 @@ pub fn paths(text: &str) -> Vec<(usize, Line)> {
 /// What one line of a scene file is.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Line {
+    /// A table header, by its dotted path (`formation.rest`).
     Table(String),
+    /// A key, by its dotted path (`formation.rest.window`).
     Field(String),
 }
 

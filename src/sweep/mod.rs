@@ -50,32 +50,68 @@ pub struct SweepPlan {
     /// and velocities take the place of the scene's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scene: Option<String>,
+    /// Every run, in plan order.
     pub cases: Vec<SweepCase>,
 }
 
+/// Why a sweep operation failed.
 #[derive(Debug, Error)]
 pub enum SweepError {
+    /// A `--shard` that is not K/N with 1 ≤ K ≤ N.
     #[error("invalid shard {shard}: expected K/N with 1 <= K <= N")]
-    Shard { shard: String },
+    Shard {
+        /// The shard as given.
+        shard: String,
+    },
+    /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// A file could be read but not parsed.
     #[error("{path}: {message}")]
-    Format { path: PathBuf, message: String },
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A task panicked (the message of the panic).
     #[error("a sweep task panicked: {message}")]
-    Panic { message: String },
+    Panic {
+        /// The panic's payload, as text.
+        message: String,
+    },
+    /// An agglomerate the cases need could not be formed or wetted.
     #[error("{what} could not be made: {message}")]
-    Prepare { what: String, message: String },
+    Prepare {
+        /// Which agglomerate.
+        what: String,
+        /// Why.
+        message: String,
+    },
+    /// One case's impact failed.
     #[error("case {id} failed: {message}")]
-    Case { id: String, message: String },
+    Case {
+        /// The case.
+        id: String,
+        /// Why.
+        message: String,
+    },
+    /// `collect` on a sweep with unfinished cases.
     #[error("{} case(s) have no summary yet: {}", missing.len(), missing.join(", "))]
-    Missing { missing: Vec<String> },
+    Missing {
+        /// The unfinished cases.
+        missing: Vec<String>,
+    },
 }
 
 /// The thesis's grid (chapter 4): dry, 0.01 %, 0.1 %, 1 % × 0.5–5.2 m/s.
 pub const THESIS_LIQUID_CONTENTS: [f64; 4] = [0.0, 1e-4, 1e-3, 1e-2];
+/// The thesis's impact velocities (Tables 4:1, 4:2) [m/s].
 pub const THESIS_VELOCITIES: [f64; 7] = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 5.2];
 
 impl SweepPlan {
@@ -114,12 +150,14 @@ impl SweepPlan {
         }
     }
 
+    /// Writes the plan to `dir/plan.json` (atomically).
     pub fn save(&self, dir: &Path) -> Result<(), SweepError> {
         let path = dir.join("plan.json");
         let text = serde_json::to_string_pretty(self).expect("plan serialises");
         write_atomic(&path, text.as_bytes()).map_err(|source| SweepError::Io { path, source })
     }
 
+    /// Reads `dir/plan.json`.
     pub fn load(dir: &Path) -> Result<Self, SweepError> {
         let path = dir.join("plan.json");
         let text = std::fs::read_to_string(&path).map_err(|source| SweepError::Io {
@@ -175,12 +213,14 @@ pub fn is_done(dir: &Path, case: &SweepCase) -> bool {
 /// An agglomerate that impacts share: the dry one of a seed, or that one wetted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AgglomerateKey {
+    /// The formation seed.
     pub seed: u64,
     /// 0 for the dry agglomerate.
     pub liquid_content: f64,
 }
 
 impl AgglomerateKey {
+    /// The agglomerate `case` impacts.
     pub fn of(case: &SweepCase) -> Self {
         AgglomerateKey {
             seed: case.seed,
@@ -442,7 +482,9 @@ pub fn run_shard(
 /// One collected row: the case and its summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CollectedRun {
+    /// The case.
     pub case: SweepCase,
+    /// Its summary.json.
     pub summary: Summary,
 }
 
