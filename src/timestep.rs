@@ -1,6 +1,6 @@
 //! Contact time scales and stable time-step candidates (thesis section 3.3.2.3).
 //!
-//! Effective quantities are those of the contact mechanics (spec §3): reduced radius
+//! Effective quantities are those of the contact mechanics (docs/model.md §1.2): reduced radius
 //! R* (wall: R_i), eq-10 modulus E*, reduced mass m* (wall: m_i). Equation numbers are the
 //! thesis's. All SI.
 
@@ -162,7 +162,7 @@ mod tests {
         let s = TimeScales::of_contact(m, e_star, 5.5e-6, 5.2, Some((0.1, 1e-3)));
         let t_visc = s.viscous_relaxation.unwrap();
         assert_eq!(s.limiting(), t_visc);
-        // Spec §4: about 0.7 ns for 11 µm particles at the default viscosity.
+        // docs/model.md §3.6: about 0.7 ns for 11 µm particles at the default viscosity.
         assert!((0.5e-9..1.0e-9).contains(&t_visc), "{t_visc}");
     }
 }

@@ -90,8 +90,8 @@ fn hertz_eq61_rule_keeps_error_under_one_percent() {
         let c = case(geometry, Model::Hertz, 11e-6, 5.2);
         let reference = run(&c, 1e-11);
         assert_eq!(reference.outcome, Outcome::Rebound);
-        // Basis: restitution damping reproduces e exactly (spec §3); the release inside a
-        // step is interpolated, so 1e-3 covers the 0.01 ns discretisation.
+        // Basis: restitution damping reproduces e exactly (docs/model.md §2.2); the release
+        // inside a step is interpolated, so 1e-3 covers the 0.01 ns discretisation.
         assert!((reference.restitution - e).abs() < 1e-3, "{geometry:?}");
         let tc = c.scales().hertz_contact_time;
         let at_rule = errors(&run(&c, 0.01 * tc), &reference, c.speed).max();

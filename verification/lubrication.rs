@@ -12,7 +12,7 @@ const R: f64 = 11e-6;
 /// Approach speed at first contact [m/s] (the bridge forms then and the damper engages).
 const SPEED: f64 = 0.1;
 
-/// Explicit stability limit of the lubricated contact, 2m*/c (physics.md section 4).
+/// Explicit stability limit of the lubricated contact, 2m*/c (docs/model.md §3.6, §6).
 fn explicit_limit() -> f64 {
     let liquid = Liquid::table_3_1();
     let m_eff = 0.5 * 2500.0 * 4.0 / 3.0 * PI * R.powi(3);

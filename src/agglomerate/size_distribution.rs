@@ -1,7 +1,7 @@
 //! Particle size distribution of the polydisperse agglomerate (thesis 3.1, Table 3:3).
 //!
-//! Radius classes, each uniform in radius (thesis lines 1806-1808), weighted by mass
-//! share. The number fraction of a class follows from its mass share divided by the mean
+//! Radius classes, each uniform in radius (thesis 3.1, "Particle size distribution"), weighted
+//! by mass share. The number fraction of a class follows from its mass share divided by the mean
 //! particle mass of the class, ∝ ⟨r³⟩ = (b⁴ − a⁴)/(4(b − a)) for r uniform on [a, b].
 
 use crate::error::{InputError, check};

@@ -8,8 +8,8 @@
 //! ([`Simulation::set_liquid_content`]).
 //!
 //! # Time step
-//! The viscous bridge force limits the step (spec §4: m*/c ≈ 0.7 ns for 11 µm at 0.1 Pa·s):
-//! the default is half the engine's stability estimate
+//! The viscous bridge force limits the step (docs/model.md §3.6: m*/c ≈ 0.7 ns for 11 µm at
+//! 0.1 Pa·s): the default is half the engine's stability estimate
 //! ([`Simulation::stable_time_step_estimate`], which holds 2m*/c and the Hertz bound), so a
 //! velocity-Verlet step stays well inside its stability region. With an implicit viscous
 //! treatment ([`WetSettings::viscous_integration`]) the estimate drops the viscous term and
