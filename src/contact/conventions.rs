@@ -1,6 +1,6 @@
 //! Modelling conventions the thesis does not print, as options of the composed sub-models.
 //!
-//! Each is a reading of the thesis that moves the regime map (docs/model.md, "Conventions").
+//! Each is a reading of the thesis that moves the regime map (docs/model.md §5).
 //! [`Conventions::default`] is the thesis as stated; a [`LawKind`] preset may start from other
 //! choices ([`LawKind::preset_conventions`]), a named [`ConventionsPreset`] may replace some of
 //! them (a scene's `[conventions] preset`), and a scene file may override any of them.

@@ -186,10 +186,10 @@ impl JkrGeometry {
 ///
 /// - `friction_limit`, the normal force F_lim behind the Coulomb and rolling limits
 ///   ([`FrictionLimit`]): |F + 2F_c| (Thornton & Yin 1991: sliding starts at
-///   |F_t| = μ(F_n + 2F_c); ≥ 4/9 F_c > 0 on the whole stable branch), the net |F|, the Hertz
-///   part (4/3)E*√(R*δ)δ of the overlap (0 in tension), or |F_el + 2F_c| without the dashpot
-///   (LAMMPS granular `jkr`, whose `F_pulloff` enters the tangential limit of the elastic
-///   force);
+///   |F_t| = μ(F_n + 2F_c); ≥ F_c > 0 at rest on the whole branch, where F ≥ −F_c), the net
+///   |F|, the Hertz part (4/3)E*√(R*δ)δ of the overlap (0 in tension), or |F_el + 2F_c|
+///   without the dashpot (LAMMPS granular `jkr`, whose `F_pulloff` enters the tangential
+///   limit of the elastic force);
 /// - `dashpot_in_tension`: whether the eqs 6–9 damping acts while necking (δ < 0); off, the
 ///   force in tension is the elastic F(a) exactly;
 /// - `jkr_break`, where the contact breaks ([`JkrBreak`]): JKR's critical overlap δ_c (eq 13
