@@ -13,6 +13,8 @@ setup-lammps:
 main: setup
 	cargo run --release -- reproduce --output reproduction
 
-# Every test: unit tests beside the code and the verification kit in verification/.
+# Every test: unit tests beside the code and the verification kit in verification/, then the
+# API docs, warning-free (missing_docs is on in src/lib.rs).
 test: setup setup-lammps
 	cargo test --release
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
