@@ -67,12 +67,14 @@ pub enum ViscousIntegration {
 }
 
 impl ViscousIntegration {
+    /// Every treatment, in declaration order.
     pub const ALL: [ViscousIntegration; 4] = [
         ViscousIntegration::Explicit,
         ViscousIntegration::ExponentialPerContact,
         ViscousIntegration::ImplicitGlobal,
         ViscousIntegration::ImplicitGlobalIterative,
     ];
+    /// Its scene and command-line name (`explicit`, `implicit_global_iterative`, ...).
     pub fn name(self) -> &'static str {
         match self {
             ViscousIntegration::Explicit => "explicit",
