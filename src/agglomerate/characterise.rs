@@ -29,16 +29,21 @@ use std::f64::consts::PI;
 /// Table 3:4 and Fig 3:4 quantities.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Characterisation {
+    /// Dry or wet: which bonds and bond energies are counted.
     pub model: BondKind,
+    /// Number of particles.
     pub particles: usize,
+    /// Total mass \[kg\] (Table 3:4: 0.302 mg).
     pub mass_kg: f64,
+    /// Smallest particle radius \[m\].
     pub radius_min_m: f64,
+    /// Largest particle radius \[m\].
     pub radius_max_m: f64,
-    /// Σ particle volume [m³].
+    /// Σ particle volume \[m³\].
     pub solid_volume_m3: f64,
-    /// Mass-weighted radius of gyration of the solid [m].
+    /// Mass-weighted radius of gyration of the solid \[m\].
     pub radius_of_gyration_m: f64,
-    /// √(5/3) R_g [m].
+    /// √(5/3) R_g \[m\].
     pub equivalent_radius_m: f64,
     /// 1 − ΣV_p / (4/3 π R³), R = √(5/3) R_g.
     pub porosity_gyration: f64,
@@ -46,10 +51,11 @@ pub struct Characterisation {
     pub porosity_core: f64,
     /// Bonds (pairs).
     pub bonds: usize,
-    /// coordination_histogram[k] = particles with k bonds.
+    /// `coordination_histogram[k]` = particles with k bonds.
     pub coordination_histogram: Vec<usize>,
+    /// Mean coordination number, 2 × bonds / particles.
     pub mean_coordination: f64,
-    /// Σ E_bond over the bonds [J].
+    /// Σ E_bond over the bonds \[J\].
     #[serde(rename = "bond_energy_J")]
     pub bond_energy_j: f64,
     /// (V [m/s], Δ = ½ M V² / ΣE_bond) at the Table 4:1 velocities.
@@ -121,7 +127,7 @@ fn gyration(p: &Particles) -> (Vec3, f64) {
     (centre, rg2.sqrt())
 }
 
-/// Equivalent radius √(5/3) R_g [m], as [`characterise`] gives it, without the rest (the
+/// Equivalent radius √(5/3) R_g \[m\], as [`characterise`] gives it, without the rest (the
 /// core porosity's grid among it).
 pub fn equivalent_radius(p: &Particles) -> f64 {
     (5.0f64 / 3.0).sqrt() * gyration(p).1

@@ -1,17 +1,20 @@
 //! Particle size distribution of the polydisperse agglomerate (thesis 3.1, Table 3:3).
 //!
-//! Radius classes, each uniform in radius (thesis lines 1806-1808), weighted by mass
-//! share. The number fraction of a class follows from its mass share divided by the mean
+//! Radius classes, each uniform in radius (thesis 3.1, "Particle size distribution"), weighted
+//! by mass share. The number fraction of a class follows from its mass share divided by the mean
 //! particle mass of the class, ∝ ⟨r³⟩ = (b⁴ − a⁴)/(4(b − a)) for r uniform on [a, b].
 
 use crate::error::{InputError, check};
 use std::f64::consts::PI;
 
-/// One radius class: radii uniform on [r_min, r_max] [m], carrying `mass_share` of the mass.
+/// One radius class: radii uniform on [r_min, r_max] \[m\], carrying `mass_share` of the mass.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SizeClass {
+    /// Smallest radius \[m\].
     pub r_min: f64,
+    /// Largest radius \[m\].
     pub r_max: f64,
+    /// Share of the total mass (normalised over the classes).
     pub mass_share: f64,
 }
 
@@ -98,6 +101,7 @@ impl SizeDistribution {
         Self::new(classes).expect("Table 3:3 is valid")
     }
 
+    /// The classes, in order.
     pub fn classes(&self) -> &[SizeClass] {
         &self.classes
     }
@@ -154,8 +158,8 @@ impl SizeDistribution {
         counts
     }
 
-    /// Expected total mass of particles with the given class counts [kg], radii uniform in
-    /// each class, and its standard deviation over random draws of the radii [kg].
+    /// Expected total mass of particles with the given class counts \[kg\], radii uniform in
+    /// each class, and its standard deviation over random draws of the radii \[kg\].
     pub fn mass_of_counts(&self, counts: &[usize], density: f64) -> (f64, f64) {
         let volume = 4.0 / 3.0 * PI;
         let (mut mean, mut var) = (0.0, 0.0);
@@ -167,7 +171,7 @@ impl SizeDistribution {
         (mean, var.sqrt())
     }
 
-    /// Seeded sample of `n` radii [m]: [`Self::particle_counts`] per class, each radius
+    /// Seeded sample of `n` radii \[m\]: [`Self::particle_counts`] per class, each radius
     /// uniform in its class; ordered by class. The same seed gives the same radii.
     pub fn sample_radii(&self, n: usize, seed: u64) -> Vec<f64> {
         let mut rng = SplitMix64(seed);
@@ -187,6 +191,7 @@ impl SizeDistribution {
 pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;

@@ -8,8 +8,8 @@
 //! ([`Simulation::set_liquid_content`]).
 //!
 //! # Time step
-//! The viscous bridge force limits the step (spec §4: m*/c ≈ 0.7 ns for 11 µm at 0.1 Pa·s):
-//! the default is half the engine's stability estimate
+//! The viscous bridge force limits the step (docs/model.md §3.6: m*/c ≈ 0.7 ns for 11 µm at
+//! 0.1 Pa·s): the default is half the engine's stability estimate
 //! ([`Simulation::stable_time_step_estimate`], which holds 2m*/c and the Hertz bound), so a
 //! velocity-Verlet step stays well inside its stability region. With an implicit viscous
 //! treatment ([`WetSettings::viscous_integration`]) the estimate drops the viscous term and
@@ -31,7 +31,9 @@ pub struct WetSettings {
     pub liquid_content: f64,
     /// `None`: [`WET_STEP_FRACTION`] × the engine's estimate.
     pub time_step: Option<f64>,
+    /// When the wetted agglomerate counts as at rest.
     pub rest: RestCriterion,
+    /// Cap on simulated time \[s\].
     pub max_time: f64,
     /// Liquid viscosity μ [Pa·s]; `None`: the dry file's (Table 3:1: 0.1).
     pub viscosity: Option<f64>,
@@ -46,6 +48,7 @@ pub struct WetSettings {
 pub const WET_MAX_STEPS: f64 = 1e8;
 
 impl WetSettings {
+    /// The defaults (the scene's `[wetting]`) at liquid content α_s.
     pub fn new(liquid_content: f64) -> Self {
         WetSettings {
             liquid_content,

@@ -10,7 +10,7 @@
 //!   one in tension (δ < 0, necking) above the JKR critical separation;
 //! - **wet** (Hertz + pendular bridges): a liquid bridge that exists, whether the particles touch or
 //!   are at a separation below rupture. A Hertz contact without a bridge (a bridge forms at first
-//!   contact, spec §4, so only where no liquid was left to give) is not a bond: wet agglomerates
+//!   contact, docs/model.md §3, so only where no liquid was left to give) is not a bond: wet agglomerates
 //!   have no van der Waals adhesion, their cohesion is the bridges'.
 //!
 //! A *wall contact* is a particle held by the wall in the same sense: an attached JKR wall contact
@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use thiserror::Error;
 
-/// Thesis neighbour radius for DBSCAN (3.5) [m].
+/// Thesis neighbour radius for DBSCAN (3.5) \[m\].
 pub const THESIS_NEIGHBOUR_RADIUS: f64 = 70e-6;
 /// Thesis minimum fragment size, the point itself included (3.5).
 pub const THESIS_MIN_POINTS: usize = 3;
@@ -44,7 +44,7 @@ pub const THESIS_MIN_POINTS: usize = 3;
 /// [`crate::io::dump::DumpFrame`] (`frame.as_input()`).
 #[derive(Debug, Clone, Copy)]
 pub struct AnalysisInput<'a> {
-    /// Positions [m], velocities [m/s], radii [m] and masses [kg] are read.
+    /// Positions \[m\], velocities [m/s], radii \[m\] and masses \[kg\] are read.
     pub particles: &'a Particles,
     /// Current particle–particle bonds (see the module doc), 0-based indices.
     pub bonds: &'a [(u32, u32)],
@@ -52,7 +52,7 @@ pub struct AnalysisInput<'a> {
     pub initial_bonds: &'a [(u32, u32)],
     /// Particles currently held by the wall, each once.
     pub wall_contacts: &'a [u32],
-    /// Σ ½ m v² of the agglomerate at the start of the impact [J] (numerator of eq 67);
+    /// Σ ½ m v² of the agglomerate at the start of the impact \[J\] (numerator of eq 67);
     /// `None` leaves Δ unset. See [`kinetic_energy`].
     pub incident_kinetic_energy: Option<f64>,
 }
@@ -60,7 +60,7 @@ pub struct AnalysisInput<'a> {
 /// How to analyse: DBSCAN parameters and the material laws of the bonds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AnalysisSettings {
-    /// DBSCAN neighbour radius ε [m]; thesis 70 µm.
+    /// DBSCAN neighbour radius ε \[m\]; thesis 70 µm.
     pub neighbour_radius: f64,
     /// DBSCAN minPts, the point itself included; thesis 3.
     pub min_points: usize,
@@ -83,6 +83,7 @@ impl AnalysisSettings {
         }
     }
 
+    /// Refuses ε ≤ 0, minPts < 1 and non-physical bond-law parameters.
     pub fn validate(&self) -> Result<(), InputError> {
         check("neighbour_radius", self.neighbour_radius, "> 0 m", |x| {
             x > 0.0
@@ -95,44 +96,67 @@ impl AnalysisSettings {
 /// Why an analysis was refused.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnalysisError {
+    /// A settings value out of range.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// The state is empty.
     #[error("state has no particles: the analysis needs at least one")]
     NoParticles,
+    /// A particle array's length differs from the radius array's.
     #[error("particle arrays differ in length: {field} has {len}, radius has {expected}")]
     Inconsistent {
+        /// The array.
         field: &'static str,
+        /// Its length.
         len: usize,
+        /// The number of radii.
         expected: usize,
     },
+    /// A particle with a non-finite value, or a radius or mass ≤ 0.
     #[error("particle {index}: {field} = {value} is not finite and positive as required")]
     BadParticle {
+        /// The particle (0-based).
         index: usize,
+        /// The quantity.
         field: &'static str,
+        /// The value (a non-finite component for vectors).
         value: f64,
     },
+    /// A bond or wall-contact entry names a particle that does not exist.
     #[error("{list}: entry {entry} names particle {index}, valid range 0..{count}")]
     IndexOutOfRange {
+        /// The list (`bonds`, `initial_bonds`, `wall_contacts`).
         list: &'static str,
+        /// The entry's position in it.
         entry: usize,
+        /// The particle index given.
         index: u32,
+        /// The number of particles.
         count: usize,
     },
+    /// A bond from a particle to itself.
     #[error("{list}: entry {entry} bonds particle {index} to itself")]
     SelfBond {
+        /// The list.
         list: &'static str,
+        /// The entry's position in it.
         entry: usize,
+        /// The particle.
         index: u32,
     },
+    /// A bond or wall contact listed twice.
     #[error("{list}: entry {entry} repeats {what}")]
     Duplicate {
+        /// The list.
         list: &'static str,
+        /// The position of the repeat.
         entry: usize,
+        /// What is repeated (`bond 3–7`, `particle 5`).
         what: String,
     },
 }
 
-/// Σ ½ m |v|² over all particles [J] (translational only, as eq 67).
+/// Σ ½ m |v|² over all particles \[J\] (translational only, as eq 67).
 pub fn kinetic_energy(particles: &Particles) -> f64 {
     particles
         .mass
@@ -388,24 +412,25 @@ pub struct Summary {
     pub singles: usize,
     /// Particles held by the wall.
     pub captured_particles: usize,
-    /// Σ wall pull-off forces [N].
+    /// Σ wall pull-off forces \[N\].
     #[serde(rename = "adhesive_force_N")]
     pub adhesive_force_n: f64,
-    /// Agglomerate mass [kg].
+    /// Agglomerate mass \[kg\].
     pub mass_kg: f64,
     /// Bond counts behind eqs 63, 64.
     pub bond_counts: BondStats,
-    /// Σ E_bond over the initial bonds [J] (denominator of eq 67).
+    /// Σ E_bond over the initial bonds \[J\] (denominator of eq 67).
     #[serde(rename = "bond_energy_J")]
     pub bond_energy_j: f64,
-    /// Σ ½ m v² at impact [J] (numerator of eq 67).
+    /// Σ ½ m v² at impact \[J\] (numerator of eq 67).
     #[serde(rename = "incident_kinetic_energy_J")]
     pub incident_kinetic_energy_j: Option<f64>,
-    /// Σ ½ m v² of the analysed state [J].
+    /// Σ ½ m v² of the analysed state \[J\].
     #[serde(rename = "kinetic_energy_J")]
     pub kinetic_energy_j: f64,
-    /// DBSCAN ε [m] and minPts used.
+    /// DBSCAN ε used \[m\].
     pub neighbour_radius_m: f64,
+    /// DBSCAN minPts used, the point itself included.
     pub min_points: usize,
 }
 
@@ -418,7 +443,7 @@ impl Summary {
         serde_json::to_string_pretty(self).expect("a Summary always serialises")
     }
 
-    /// One CSV line (no newline) under [`CSV_HEADER`] at simulated time `time` [s]; an unset
+    /// One CSV line (no newline) under [`CSV_HEADER`] at simulated time `time` \[s\]; an unset
     /// value is an empty field. Floats in shortest round-trip form.
     pub fn csv_row(&self, time: f64) -> String {
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
@@ -444,11 +469,13 @@ impl Summary {
 /// Full result: the summary and the per-particle clustering (for dumps and pictures).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
+    /// The measures of thesis 3.5 (`summary.json`).
     pub summary: Summary,
+    /// The DBSCAN label and kind of every particle.
     pub clustering: Clustering,
 }
 
-/// Σ E_bond over `bonds` (normalised or not) with the model's pair law (eqs 68, 69) [J].
+/// Σ E_bond over `bonds` (normalised or not) with the model's pair law (eqs 68, 69) \[J\].
 pub fn total_bond_energy(particles: &Particles, bonds: &[(u32, u32)], model: &BondModel) -> f64 {
     bonds
         .iter()
@@ -458,7 +485,7 @@ pub fn total_bond_energy(particles: &Particles, bonds: &[(u32, u32)], model: &Bo
         .sum()
 }
 
-/// Σ wall pull-off force over the wall contacts (eq 66 dry, eq 59 wet) [N].
+/// Σ wall pull-off force over the wall contacts (eq 66 dry, eq 59 wet) \[N\].
 pub fn total_adhesive_force(
     particles: &Particles,
     wall_contacts: &[u32],

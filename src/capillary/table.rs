@@ -34,19 +34,28 @@ pub const MAX_TABLE_RATIO: f64 = 10.0;
 /// Why a table file was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
+    /// The file could not be read.
     #[error("cannot read capillary table {path}: {source}")]
     Io {
+        /// The file.
         path: std::path::PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file is not a table's JSON.
     #[error("capillary table {path} is not a table's JSON: {message}")]
     Json {
+        /// The file.
         path: std::path::PathBuf,
+        /// The parser's message.
         message: String,
     },
+    /// The JSON decoded, but its grid or values are inconsistent or out of range.
     #[error("capillary table {path}: {source}")]
     Invalid {
+        /// The file.
         path: std::path::PathBuf,
+        /// What was refused.
         source: InputError,
     },
 }
@@ -58,7 +67,7 @@ pub struct TableGrid {
     pub ln_volume: Vec<f64>,
     /// S/S_c nodes in [0, 1].
     pub separation_fraction: Vec<f64>,
-    /// Contact-angle nodes [rad].
+    /// Contact-angle nodes \[rad\].
     pub contact_angle: Vec<f64>,
     /// Size-ratio nodes κ = R_small/R_large in [0, 1] (0: plate).
     pub size_ratio: Vec<f64>,
@@ -94,6 +103,7 @@ impl TableGrid {
 /// The tabulated exact law (see the module doc for the variables).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CapillaryTable {
+    /// The nodes of the four variables.
     pub grid: TableGrid,
     /// Solver settings the table was built with.
     pub tolerance: f64,
@@ -432,8 +442,8 @@ impl CapillaryTable {
         theta.clamp(g[0], g[g.len() - 1])
     }
 
-    /// Rupture distance [m] of a bridge of `volume` between sphere r1 and sphere r2 (or a
-    /// plate for `None`), contact angle θ [rad].
+    /// Rupture distance \[m\] of a bridge of `volume` between sphere r1 and sphere r2 (or a
+    /// plate for `None`), contact angle θ \[rad\].
     pub fn rupture_distance(
         &self,
         r1: f64,
@@ -471,8 +481,8 @@ impl CapillaryTable {
                 .is_finite()
     }
 
-    /// Attractive capillary force [N] (≥ 0 for wetting angles) at surface separation
-    /// `separation` [m]; the contact value for separation ≤ 0, zero beyond rupture.
+    /// Attractive capillary force \[N\] (≥ 0 for wetting angles) at surface separation
+    /// `separation` \[m\]; the contact value for separation ≤ 0, zero beyond rupture.
     /// Same arguments as the closed forms, so it can replace Rabinovich in a DEM pair loop.
     pub fn force(
         &self,

@@ -1,7 +1,7 @@
 //! Exact constant-volume pendular liquid bridge: the axisymmetric Young–Laplace equation
 //! without gravity, integrated with GSL (gsl_odeiv2) and closed with GSL root finders.
 //! This is the reference against which the closed forms of [`super::closed_form`] and the
-//! tabulated law of [`super::table`] are judged (issue 3; physics.md sections 4 and 9).
+//! tabulated law of [`super::table`] are judged (issue 3; docs/model.md §3.7).
 //!
 //! # Formulation (signs checked here, not taken from the notes)
 //! Axis x, radius y, arc length s, tangent angle φ of the meridian measured from +x.
@@ -100,6 +100,7 @@ impl Stepper {
 /// Numerical settings of the exact solver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolverOptions {
+    /// GSL ODE stepper.
     pub stepper: Stepper,
     /// Relative (and, in neck units, absolute) local error of the ODE steps; the root finders
     /// are driven to 1 % of it, so results carry errors of a few times `tolerance`.
@@ -118,17 +119,17 @@ impl Default for SolverOptions {
 /// The solids and the liquid of one bridge (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BridgeSpec {
-    /// Radius of sphere 1 [m].
+    /// Radius of sphere 1 \[m\].
     pub r1: f64,
-    /// Radius of sphere 2 [m], or `None` for a flat plate.
+    /// Radius of sphere 2 \[m\], or `None` for a flat plate.
     pub r2: Option<f64>,
-    /// Liquid volume [m³].
+    /// Liquid volume \[m³\].
     pub volume: f64,
-    /// Gap between the solid surfaces [m]; small negative values are an overlap.
+    /// Gap between the solid surfaces \[m\]; small negative values are an overlap.
     pub separation: f64,
-    /// Contact angle on sphere 1 [rad].
+    /// Contact angle on sphere 1 \[rad\].
     pub contact_angle_1: f64,
-    /// Contact angle on sphere 2 or the plate [rad].
+    /// Contact angle on sphere 2 or the plate \[rad\].
     pub contact_angle_2: f64,
     /// Surface tension γ [N/m].
     pub surface_tension: f64,
@@ -205,6 +206,7 @@ impl fmt::Display for BridgeSpec {
 /// Why an exact bridge could not be returned.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum BridgeError {
+    /// An input out of range.
     #[error(transparent)]
     Input(#[from] InputError),
     /// The separation is beyond the fold of the constant-volume family: no bridge exists
@@ -213,25 +215,39 @@ pub enum BridgeError {
         "no stable bridge: separation {separation:e} m exceeds the rupture distance {rupture_distance:e} m ({inputs})"
     )]
     BeyondRupture {
+        /// The separation asked for \[m\].
         separation: f64,
+        /// The fold of this volume and these angles \[m\].
         rupture_distance: f64,
+        /// The inputs.
         inputs: BridgeSpec,
     },
     /// No meridian with a neck between the solids fits these inputs.
     #[error("no bridge with a neck between the solids: {reason} ({inputs})")]
-    NoBridge { reason: String, inputs: BridgeSpec },
+    NoBridge {
+        /// Why none fits.
+        reason: String,
+        /// The inputs.
+        inputs: BridgeSpec,
+    },
     /// A GSL routine returned an error status.
     #[error("GSL returned {status:?} in {stage} ({inputs})")]
     SolverFailed {
+        /// GSL's status.
         status: Value,
+        /// Which step of the solution failed.
         stage: &'static str,
+        /// The inputs.
         inputs: BridgeSpec,
     },
     /// An iteration did not converge within its budget.
     #[error("{stage} did not converge in {iterations} iterations ({inputs})")]
     NotConverged {
+        /// Which iteration.
         stage: &'static str,
+        /// Its budget.
         iterations: usize,
+        /// The inputs.
         inputs: BridgeSpec,
     },
 }
@@ -239,27 +255,27 @@ pub enum BridgeError {
 /// An exact bridge (SI units, forces attractive-positive).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Bridge {
-    /// Gorge-method force 2πγ y0 − π y0² Δp [N].
+    /// Gorge-method force 2πγ y0 − π y0² Δp \[N\].
     pub force: f64,
-    /// Contact-line force on sphere 1 [N]; equal to `force` up to the integration error.
+    /// Contact-line force on sphere 1 \[N\]; equal to `force` up to the integration error.
     pub force_contact_line: f64,
-    /// Contact-line force on the second solid [N].
+    /// Contact-line force on the second solid \[N\].
     pub force_contact_line_2: f64,
-    /// Pressure difference p_in − p_out [Pa] (negative: suction).
+    /// Pressure difference p_in − p_out \[Pa\] (negative: suction).
     pub pressure: f64,
-    /// Neck radius [m].
+    /// Neck radius \[m\].
     pub neck_radius: f64,
-    /// Half-filling angle on sphere 1 [rad].
+    /// Half-filling angle on sphere 1 \[rad\].
     pub filling_angle_1: f64,
-    /// Half-filling angle on sphere 2 [rad] (`None` for a plate).
+    /// Half-filling angle on sphere 2 \[rad\] (`None` for a plate).
     pub filling_angle_2: Option<f64>,
-    /// Wetted radius on the plate [m] (`None` for a sphere).
+    /// Wetted radius on the plate \[m\] (`None` for a sphere).
     pub plate_contact_radius: Option<f64>,
-    /// Volume enclosed by the computed meniscus [m³].
+    /// Volume enclosed by the computed meniscus \[m³\].
     pub volume_enclosed: f64,
-    /// Separation of the computed bridge [m].
+    /// Separation of the computed bridge \[m\].
     pub separation: f64,
-    /// Axial distance from the neck plane to the contact line on sphere 1 and on solid 2 [m].
+    /// Axial distance from the neck plane to the contact line on sphere 1 and on solid 2 \[m\].
     pub contact_offsets: [f64; 2],
     /// Number of ODE shots the solve took.
     pub shots: usize,
@@ -272,12 +288,13 @@ pub struct Bridge {
 /// The fold of the constant-volume family.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Rupture {
-    /// Rupture distance [m]: the largest separation with a bridge.
+    /// Rupture distance \[m\]: the largest separation with a bridge.
     pub distance: f64,
-    /// Neck radius at the fold [m].
+    /// Neck radius at the fold \[m\].
     pub neck_radius: f64,
-    /// Gorge force at the fold [N].
+    /// Gorge force at the fold \[N\].
     pub force: f64,
+    /// Number of ODE shots the fold search took.
     pub shots: usize,
 }
 
@@ -1213,7 +1230,7 @@ pub fn rupture(spec: &BridgeSpec, opts: SolverOptions) -> Result<Rupture, Bridge
     }
 }
 
-/// Points (x, y) [m] of the meniscus meridian of a solved bridge, from the contact line on
+/// Points (x, y) \[m\] of the meniscus meridian of a solved bridge, from the contact line on
 /// sphere 1 (x < 0, neck at x = 0) to the contact line on solid 2.
 pub fn profile(
     spec: &BridgeSpec,

@@ -10,12 +10,17 @@ use crate::io::atomic::write_atomic;
 use crate::report::{dt_study as report, dt_study_agglomerate as agglomerate_report};
 use std::path::PathBuf;
 
+/// Arguments of `capdem dt-study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// Which study.
     #[command(subcommand)]
     pub study: Study,
 }
 
+/// `capdem dt-study two-body|agglomerate`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, clap::Subcommand)]
 pub enum Study {
     /// Head-on particle–particle and particle–wall collisions (Hertz, JKR, wet) at
@@ -76,6 +81,7 @@ fn ns_to_s(ns: f64) -> f64 {
         .expect("a finite f64 prints as a parsable number")
 }
 
+/// Runs `capdem dt-study` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     match args.study {
         Study::Agglomerate {

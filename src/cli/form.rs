@@ -11,6 +11,9 @@ use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
+/// Arguments of `capdem form`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Scene file (materials, size distribution, formation settings, laws); default the
@@ -82,6 +85,7 @@ pub(crate) fn spinner() -> ProgressBar {
     bar
 }
 
+/// Runs `capdem form` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let (scene, overrides) = args.scene()?;
     let settings = scene.formation_settings()?;

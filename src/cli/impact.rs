@@ -18,6 +18,9 @@ use clap::Args as ClapArgs;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
+/// Arguments of `capdem impact`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Agglomerate file from `capdem form` or `capdem wet` (ignored with --resume).
@@ -84,7 +87,7 @@ pub struct Args {
 /// cap 2.35 ms at dt 0.67 ns); 1e8 leaves a factor 28.
 pub const MAX_STEPS: f64 = 1e8;
 
-/// Default bound on the projected output [GB]. Basis: a 4000-particle dump pair (text + VTK)
+/// Default bound on the projected output \[GB\]. Basis: a 4000-particle dump pair (text + VTK)
 /// is about 2 MB and that largest grid case would write about 240 of them (0.5 GB) at the
 /// default --dump-every; 20 GB leaves a factor 40.
 pub const MAX_OUTPUT_GB: f64 = 20.0;
@@ -234,6 +237,7 @@ pub fn parse_integration(name: &str) -> Result<ViscousIntegration, String> {
     ViscousIntegration::from_name(name).map_err(|e| e.to_string())
 }
 
+/// Runs `capdem impact` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     crate::io::atomic::create_dir_all(&args.output)?;
     let ck_path = checkpoint_path(&args.output);

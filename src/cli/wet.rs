@@ -11,6 +11,9 @@ use crate::scene::Scene;
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
 
+/// Arguments of `capdem wet`.
+// The doc comments below are also the --help text, where "[m]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct Args {
     /// Dry agglomerate file from `capdem form`.
@@ -80,6 +83,7 @@ impl Args {
     }
 }
 
+/// Runs `capdem wet` with the parsed arguments.
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let dry: AgglomerateFile = crate::impact::run::load_agglomerate_of(&args.dry, BondKind::Dry)?;
     let mut scene = match &args.scene {

@@ -68,11 +68,14 @@ const STOP_FRACTION: f64 = 0.01;
 /// Collision partner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum Geometry {
+    /// Two equal spheres, head on.
     ParticleParticle,
+    /// A sphere on the wall.
     ParticleWall,
 }
 
 impl Geometry {
+    /// Short label for tables: `pp` or `pw`.
     pub fn label(self) -> &'static str {
         match self {
             Geometry::ParticleParticle => "pp",
@@ -93,7 +96,9 @@ pub enum Model {
 }
 
 impl Model {
+    /// Every model, in table order.
     pub const ALL: [Model; 3] = [Model::Hertz, Model::Jkr, Model::Wet];
+    /// The contact law it runs.
     pub fn law(self) -> LawKind {
         match self {
             Model::Hertz => LawKind::Hertz,
@@ -101,6 +106,7 @@ impl Model {
             Model::Wet => LawKind::WetHertzBridge,
         }
     }
+    /// Short label for tables.
     pub fn label(self) -> &'static str {
         match self {
             Model::Hertz => "hertz",
@@ -110,38 +116,44 @@ impl Model {
     }
 }
 
-/// One collision: geometry, model, particle radius [m], impact normal speed [m/s].
+/// One collision: geometry, model, particle radius \[m\], impact normal speed [m/s].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Case {
+    /// Partner: another sphere or the wall.
     pub geometry: Geometry,
+    /// Contact model.
     pub model: Model,
+    /// Particle radius \[m\].
     pub radius: f64,
+    /// Impact normal speed [m/s].
     pub speed: f64,
 }
 
 /// The time scales of a case, each a candidate for what limits the step.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CaseScales {
-    /// Reduced mass m* [kg], radius R* [m] and modulus E* [Pa] of the contact.
+    /// Reduced mass m* of the contact \[kg\].
     pub reduced_mass: f64,
+    /// Reduced radius R* of the contact \[m\].
     pub reduced_radius: f64,
+    /// Effective modulus E* of the contact (eq 10) \[Pa\].
     pub modulus: f64,
-    /// Hertz contact time, eq 61 [s].
+    /// Hertz contact time, eq 61 \[s\].
     pub hertz_contact_time: f64,
-    /// Spring bound of velocity Verlet, 2√(m*/S_n) at the Hertz peak overlap (eq 8) [s].
+    /// Spring bound of velocity Verlet, 2√(m*/S_n) at the Hertz peak overlap (eq 8) \[s\].
     pub spring_bound: f64,
-    /// Damper bound of the restitution damping, 2m*/γ_n at the Hertz peak overlap [s].
+    /// Damper bound of the restitution damping, 2m*/γ_n at the Hertz peak overlap \[s\].
     pub restitution_damper_bound: f64,
-    /// Viscous relaxation time m*/c, c = 6πμR*²/H_min (wet only) [s].
+    /// Viscous relaxation time m*/c, c = 6πμR*²/H_min (wet only) \[s\].
     pub viscous_relaxation: Option<f64>,
     /// Central-difference bound of the damped spring, (2/ω)(√(1+ζ²) − ζ) with ω = √(k/m*),
     /// ζ = (γ_n + c)/(2√(k m*)) (Belytschko, Liu & Moran, Nonlinear Finite Elements, §6.3),
-    /// with k, γ_n at the Hertz peak overlap and c the viscous coefficient (wet) [s].
+    /// with k, γ_n at the Hertz peak overlap and c the viscous coefficient (wet) \[s\].
     pub damped_bound: f64,
 }
 
 impl CaseScales {
-    /// Explicit-damper bound 2m*/c of the viscous term (wet only) [s].
+    /// Explicit-damper bound 2m*/c of the viscous term (wet only) \[s\].
     pub fn viscous_bound(&self) -> Option<f64> {
         self.viscous_relaxation.map(|t| 2.0 * t)
     }
@@ -169,6 +181,7 @@ impl Case {
         Materials::table_3_1()
     }
 
+    /// Label for tables, e.g. `hertz pw r=11µm v=5.2m/s`.
     pub fn label(&self) -> String {
         format!(
             "{} {} r={:.0}µm v={}m/s",
@@ -179,6 +192,7 @@ impl Case {
         )
     }
 
+    /// The case's time scales.
     pub fn scales(&self) -> CaseScales {
         let materials = self.materials();
         let table = PairTable::new(&materials);
@@ -222,7 +236,7 @@ impl Case {
     }
 
     /// Simulated time cap: 40 eq-61 contact times (a wet rebound must also stretch its
-    /// bridge to rupture; a stuck pair is classified at the cap) [s].
+    /// bridge to rupture; a stuck pair is classified at the cap) \[s\].
     pub fn max_time(&self) -> f64 {
         40.0 * self.scales().hertz_contact_time
     }
@@ -263,6 +277,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// Short label for tables.
     pub fn label(&self) -> &'static str {
         match self {
             Outcome::Rebound => "rebound",
@@ -270,6 +285,7 @@ impl Outcome {
             Outcome::Unstable(_) => "unstable",
         }
     }
+    /// Whether the run blew up or gained energy.
     pub fn is_unstable(&self) -> bool {
         matches!(self, Outcome::Unstable(_))
     }
@@ -278,15 +294,17 @@ impl Outcome {
 /// One run of one case at one dt.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Run {
+    /// Time step \[s\].
     pub dt: f64,
+    /// How the run ended.
     pub outcome: Outcome,
     /// Rebound speed / impact speed (0 when stuck, NaN when unstable).
     pub restitution: f64,
-    /// Duration of the first solid contact δ > 0 [s] (NaN if it never ends).
+    /// Duration of the first solid contact δ > 0 \[s\] (NaN if it never ends).
     pub contact_duration: f64,
-    /// Overlap when the approach speed first falls to 1 % of v0 [m].
+    /// Overlap when the approach speed first falls to 1 % of v0 \[m\].
     pub stopping_overlap: f64,
-    /// Largest overlap up to the end of the run [m].
+    /// Largest overlap up to the end of the run \[m\].
     pub peak_overlap: f64,
     /// Largest normal relative speed over the impact speed.
     pub max_speed_ratio: f64,
@@ -294,13 +312,14 @@ pub struct Run {
     /// NaN after the run's end if it was unstable).
     #[serde(skip)]
     pub history: Vec<f64>,
+    /// Steps run.
     pub steps: u64,
-    /// Wall-clock time of the run [s].
+    /// Wall-clock time of the run \[s\].
     pub wall_time: f64,
 }
 
 /// Sample times of the velocity history of `case`: uniform on [0, 2 t_c] and geometric from
-/// 0.01 ns to 2 t_c, merged [s].
+/// 0.01 ns to 2 t_c, merged \[s\].
 pub fn history_times(case: &Case) -> Vec<f64> {
     let window = 2.0 * case.scales().hertz_contact_time;
     let mut t: Vec<f64> = (0..=HISTORY_UNIFORM)
@@ -436,7 +455,9 @@ pub struct Errors {
     pub restitution: f64,
     /// |Δt_contact|/t_ref (0 when neither run's first contact ends).
     pub contact_duration: f64,
+    /// |Δδ_stop|/δ_stop,ref, the overlap when the approach has stopped.
     pub stopping_overlap: f64,
+    /// |Δδ_peak|/δ_peak,ref.
     pub peak_overlap: f64,
     /// max_t |v(t) − v_ref(t)| / v0 on [0, 2 t_c].
     pub history: f64,
@@ -495,7 +516,7 @@ pub fn errors(run: &Run, reference: &Run, v0: f64) -> Errors {
     }
 }
 
-/// Largest stable dt between a stable `lo` and an unstable `hi` [s], by geometric bisection
+/// Largest stable dt between a stable `lo` and an unstable `hi` \[s\], by geometric bisection
 /// to a ratio hi/lo ≤ 1 + `rel_width`. Returns (lo, hi).
 pub fn stability_limit(case: &Case, mut lo: f64, mut hi: f64, rel_width: f64) -> (f64, f64) {
     while hi / lo > 1.0 + rel_width {
@@ -530,7 +551,7 @@ pub fn cases(radii: &[f64], speeds: &[f64]) -> Vec<Case> {
     out
 }
 
-/// The ladder of the study [s]: the reference 0.01 ns, 0.02, 0.05, the thesis's 0.1 ns, then
+/// The ladder of the study \[s\]: the reference 0.01 ns, 0.02, 0.05, the thesis's 0.1 ns, then
 /// 0.2–5 ns and on (1-2-5) until unstable. The reference is ten times below the thesis's step
 /// because the wet stop is first order in dt (error ≈ dt c/(2m*)): against a reference only
 /// twice smaller, the error of 0.1 ns would read half its size.
@@ -544,19 +565,21 @@ pub fn ladder() -> Vec<f64> {
 /// Everything measured for one case.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct CaseResult {
+    /// The case.
     pub case: Case,
+    /// Its time scales.
     pub scales: CaseScales,
     /// Runs at the ladder's dts, up to and including the first unstable one.
     pub runs: Vec<Run>,
     /// Errors of each run against `runs[0]`.
     pub errors: Vec<Errors>,
-    /// Bracket of the largest stable dt (lo stable, hi unstable) [s]; None if the whole
+    /// Bracket of the largest stable dt (lo stable, hi unstable) \[s\]; None if the whole
     /// ladder stayed stable.
     pub stability: Option<(f64, f64)>,
 }
 
 impl CaseResult {
-    /// Largest ladder dt whose error stays below `tolerance` with every smaller dt too [s].
+    /// Largest ladder dt whose error stays below `tolerance` with every smaller dt too \[s\].
     pub fn largest_accurate_dt(&self, tolerance: f64) -> Option<f64> {
         let mut best = None;
         for (r, e) in self.runs.iter().zip(&self.errors).skip(1) {

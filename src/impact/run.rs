@@ -48,8 +48,9 @@ pub use crate::scene::protocol::IMPACT_STEPS_PER_CONTACT;
 pub struct ImpactSettings {
     /// Impact speed along −wall normal [m/s].
     pub velocity: f64,
-    /// Initial gap between the wall and the lowest sphere surface [m].
+    /// Initial gap between the wall and the lowest sphere surface \[m\].
     pub gap: f64,
+    /// Fixed time step of the run \[s\].
     pub time_step: f64,
     /// Steps between analysis samples.
     pub sample_every: u64,
@@ -57,6 +58,7 @@ pub struct ImpactSettings {
     pub dump_every: u64,
     /// Samples between checkpoints (0: none).
     pub checkpoint_every: u64,
+    /// When the run has reached its plateau.
     pub stopping: StoppingRule,
     /// Time integration of the viscous lubrication damping (wet laws).
     pub viscous_integration: ViscousIntegration,
@@ -64,7 +66,7 @@ pub struct ImpactSettings {
     pub cg_tolerance: f64,
 }
 
-/// Default time step [s]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
+/// Default time step \[s\]: dry, 1/50 of the eq-61 Hertz contact time of the stiffest likely
 /// contact (the smallest particle on the wall at V, and two smallest at 2V); wet, in addition
 /// at most half the engine's stability estimate (the viscous term 2m*/c, when it is
 /// integrated explicitly; an implicit treatment leaves the Hertz bound).
@@ -130,24 +132,33 @@ pub fn default_stopping(radius: f64, gap: f64, velocity: f64) -> StoppingRule {
 /// All a resumed run needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ImpactCheckpoint {
+    /// File format version ([`IMPACT_CHECKPOINT_VERSION`]).
     pub version: u32,
+    /// The impact's settings.
     pub settings: ImpactSettings,
+    /// Dry or wet: which bond laws the analysis uses.
     pub kind: BondKind,
+    /// Law, conventions, materials, wall and time step of the simulation.
     pub config: SimConfig,
+    /// Particles, contacts and clock at the checkpoint.
     pub state: SimulationState,
+    /// Bonds at the start of the impact (N0 of eq 63), 0-based particle indices.
     pub initial_bonds: Vec<(u32, u32)>,
+    /// Σ ½mv² at the start of the impact (numerator of eq 67) \[J\].
     pub incident_kinetic_energy: f64,
+    /// The stopping rule's history of samples so far.
     pub samples: Vec<Sample>,
     /// Time series rows written so far (without header).
     pub rows: Vec<String>,
     /// Samples taken so far.
     pub sample_count: u64,
+    /// Liquid content α_s of the agglomerate (0 for dry) [-].
     pub liquid_content: f64,
     /// The resolved scene of the run, as TOML ([`Scene::to_toml`]).
     pub scene: String,
     /// Where the run came from (recorded in summary.json).
     pub provenance: Provenance,
-    /// Tracked energy at the start ([`crate::impact::guard::tracked_energy`]) [J].
+    /// Tracked energy at the start ([`crate::impact::guard::tracked_energy`]) \[J\].
     pub initial_energy: f64,
     /// Largest growth of the tracked energy so far, as a fraction of the incident energy.
     pub max_energy_gain: f64,
@@ -195,13 +206,16 @@ pub fn write_scene(dir: &Path, scene: &str) -> Result<(), Box<dyn std::error::Er
 /// A time step run above the engine's stable estimate on the user's explicit request.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForcedTimeStep {
+    /// The step that was run \[s\].
     pub time_step: f64,
+    /// The engine's stable estimate it exceeded \[s\].
     pub stable_estimate: f64,
 }
 
 /// How a finished run ended, kept in its last checkpoint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FinishedRun {
+    /// Why the run stopped.
     pub verdict: Verdict,
     /// summary.json, byte for byte.
     pub summary_json: String,
@@ -210,6 +224,7 @@ pub struct FinishedRun {
 /// A run stopped by a physics guard.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GuardError {
+    /// The tracked energy grew by more than the tolerance: the step is too large.
     #[error(
         "energy gain at step {step} (t = {time:e} s): the tracked energy (kinetic + contact \
          elastic/adhesive) is {gain:.4} of the incident kinetic energy above its start, beyond \
@@ -217,18 +232,26 @@ pub enum GuardError {
          estimate now {stable_time_step:e} s)"
     )]
     EnergyGain {
+        /// Step at which it was found.
         step: u64,
+        /// Simulated time then \[s\].
         time: f64,
+        /// Growth of the tracked energy since the start, over the incident kinetic energy.
         gain: f64,
+        /// The allowed growth, same units.
         tolerance: f64,
+        /// The run's time step \[s\].
         time_step: f64,
+        /// The engine's stable estimate then \[s\].
         stable_time_step: f64,
     },
 }
 
 /// A running impact.
 pub struct Impact {
+    /// The simulation being stepped.
     pub sim: Simulation,
+    /// Everything else a resumed run needs, kept current (saved as the checkpoint).
     pub ck: ImpactCheckpoint,
     analysis: AnalysisSettings,
 }
@@ -236,8 +259,11 @@ pub struct Impact {
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImpactOutcome {
+    /// Why the run stopped.
     pub verdict: Verdict,
+    /// The analysis of the final state (summary.json).
     pub analysis: Analysis,
+    /// Particles held by the wall at the end.
     pub wall_contacts: Vec<u32>,
 }
 
@@ -462,6 +488,7 @@ impl Impact {
         Ok(())
     }
 
+    /// The impact's settings.
     pub fn settings(&self) -> &ImpactSettings {
         &self.ck.settings
     }
@@ -676,17 +703,29 @@ impl Impact {
 /// Why a saved agglomerate or impact checkpoint was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
+    /// The file could not be read or decoded.
     #[error(transparent)]
     Checkpoint(#[from] checkpoint::CheckpointError),
+    /// The file is a capdem file of another kind.
     #[error("{path} is {found}, but {expected} is needed here{hint}")]
     WrongKind {
+        /// The file.
         path: PathBuf,
+        /// What it is.
         found: String,
+        /// What was needed.
         expected: String,
+        /// What to run instead (empty, or starting with "; ").
         hint: String,
     },
+    /// The file decoded, but its content is inconsistent or out of range.
     #[error("{path}: {source}")]
-    Invalid { path: PathBuf, source: InputError },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What was refused.
+        source: InputError,
+    },
 }
 
 impl LoadError {
@@ -932,7 +971,9 @@ pub fn decode_checkpoint(path: &Path, bytes: &[u8]) -> Result<ImpactCheckpoint, 
 /// What a capdem checkpoint file holds.
 #[derive(Debug, Clone)]
 pub enum SavedState {
+    /// A formed or wetted agglomerate.
     Agglomerate(Box<AgglomerateFile>),
+    /// An impact checkpoint.
     Impact(Box<ImpactCheckpoint>),
 }
 

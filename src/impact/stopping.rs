@@ -2,9 +2,9 @@
 //! asymptotic values").
 //!
 //! The rule, checked at every sample of the observables:
-//! 1. at least `min_time` [s] of simulated time has passed (the agglomerate must have
+//! 1. at least `min_time` \[s\] of simulated time has passed (the agglomerate must have
 //!    reached the wall and rebounded or settled), and
-//! 2. over the trailing `window` [s], the capture ratio and the damage ratio each moved by
+//! 2. over the trailing `window` \[s\], the capture ratio and the damage ratio each moved by
 //!    at most `ratio_tolerance` (absolute), and
 //! 3. the kinetic energy is below `kinetic_fraction` of the initial kinetic energy
 //!    (what still moves is drifting fragments, not a collision in progress) *or* it changed
@@ -20,11 +20,12 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The stopping rule's parameters (the module doc gives the rule).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StoppingRule {
-    /// Simulated time before the plateau test applies [s].
+    /// Simulated time before the plateau test applies \[s\].
     pub min_time: f64,
-    /// Trailing window over which observables must not move [s].
+    /// Trailing window over which observables must not move \[s\].
     pub window: f64,
     /// Largest absolute change of capture and damage ratio allowed over the window.
     pub ratio_tolerance: f64,
@@ -32,16 +33,20 @@ pub struct StoppingRule {
     pub kinetic_fraction: f64,
     /// Largest change of the fragmented share of the particles over the window.
     pub fragment_tolerance: f64,
-    /// Hard cap on simulated time [s].
+    /// Hard cap on simulated time \[s\].
     pub max_time: f64,
 }
 
 /// One sample of the observables the rule watches.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
+    /// Simulated time \[s\].
     pub time: f64,
+    /// Capture ratio (eq 65).
     pub capture_ratio: f64,
+    /// Damage ratio (eq 63).
     pub damage_ratio: f64,
+    /// Σ½mv² of the particles \[J\].
     pub kinetic_energy: f64,
     /// Fragmented particles (DBSCAN) over all particles.
     pub fragmented_fraction: f64,
@@ -52,18 +57,20 @@ pub struct Sample {
 pub struct Criterion {
     /// `min_time`, `capture_ratio`, `damage_ratio`, `kinetic_energy` or `fragmented`.
     pub name: String,
-    /// Elapsed time [s] (`min_time`), the spread over the window (ratios, `fragmented`), or
-    /// the smaller of the last kinetic energy and its spread [J] (`kinetic_energy`, against
+    /// Elapsed time \[s\] (`min_time`), the spread over the window (ratios, `fragmented`), or
+    /// the smaller of the last kinetic energy and its spread \[J\] (`kinetic_energy`, against
     /// `kinetic_fraction` of the incident energy).
     pub value: f64,
     /// The limit the value must not exceed (`min_time`: must reach).
     pub limit: f64,
+    /// Whether the criterion holds.
     pub met: bool,
 }
 
 /// How the rule judged the last sample, and why: what summary.json reports as `stopping`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Assessment {
+    /// The rule's decision.
     pub verdict: Verdict,
     /// Every criterion (empty before the first window has passed).
     pub criteria: Vec<Criterion>,
@@ -80,8 +87,10 @@ impl Assessment {
     }
 }
 
+/// What the rule decides at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
+    /// Not yet at the plateau: run on.
     Continue,
     /// The observables have reached their plateau.
     Converged,
@@ -91,7 +100,7 @@ pub enum Verdict {
 
 impl StoppingRule {
     /// Judges the run from its samples so far (in time order). `initial_kinetic_energy` is
-    /// that of the rigid approach [J].
+    /// that of the rigid approach \[J\].
     pub fn verdict(&self, samples: &[Sample], initial_kinetic_energy: f64) -> Verdict {
         self.assess(samples, initial_kinetic_energy).verdict
     }

@@ -46,11 +46,17 @@ pub enum SceneError {
     Input {
         /// 1-based line of the offending key, when the scene came from a file.
         line: Option<usize>,
+        /// The field, value and valid range that were refused.
         error: InputError,
     },
     /// The scene file could not be read.
     #[error("cannot read scene file {path}: {message}")]
-    Read { path: String, message: String },
+    Read {
+        /// The path as given.
+        path: String,
+        /// The operating system's reason.
+        message: String,
+    },
 }
 
 impl From<InputError> for SceneError {
@@ -63,7 +69,7 @@ impl From<InputError> for SceneError {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub young_modulus: Option<f64>,
     /// Poisson's ratio ν [-].
     pub poisson_ratio: Option<f64>,
@@ -73,7 +79,7 @@ pub struct MaterialSpec {
     /// [J/m²]. `surface_energy` is accepted as its older name.
     #[serde(alias = "surface_energy")]
     pub work_of_adhesion: Option<f64>,
-    /// Contact angle θ of the liquid on this solid [degrees].
+    /// Contact angle θ of the liquid on this solid \[degrees\].
     pub contact_angle_deg: Option<f64>,
 }
 
@@ -178,13 +184,26 @@ pub struct ConventionsSpec {
     /// A named set of conventions (`lammps_matched`: LAMMPS's granular `jkr` break and
     /// friction limit).
     pub preset: Option<ConventionsPreset>,
+    /// JKR: the normal force of the sliding and rolling limits
+    /// ([`Conventions::friction_limit`]; docs/model.md §5).
     pub friction_limit: Option<FrictionLimit>,
+    /// JKR: whether the normal dashpot acts at negative overlap
+    /// ([`Conventions::dashpot_in_tension`]).
     pub dashpot_in_tension: Option<bool>,
+    /// JKR: whether the tangential spring and the rolling torque act at negative overlap
+    /// ([`Conventions::tangential_in_tension`]).
     pub tangential_in_tension: Option<bool>,
+    /// JKR: where an attached contact breaks ([`Conventions::jkr_break`]).
     pub jkr_break: Option<JkrBreak>,
+    /// Wet: whether the viscous force acts while the solids overlap, at H_min
+    /// ([`Conventions::viscous_in_overlap`]).
     pub viscous_in_overlap: Option<bool>,
+    /// Wet: the radius R of the in-contact force 2πRγ cos θ, eq 60
+    /// ([`Conventions::contact_force_radius`]).
     pub contact_force_radius: Option<ContactForceRadius>,
+    /// Wet: the capillary force across a gap ([`Conventions::bridge_force`]).
     pub bridge_force: Option<BridgeForce>,
+    /// Wet: the rupture distance ([`Conventions::bridge_rupture`]).
     pub bridge_rupture: Option<BridgeRupture>,
 }
 
@@ -268,9 +287,9 @@ impl ConventionsSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClassSpec {
-    /// Smallest radius [m].
+    /// Smallest radius \[m\].
     pub r_min: f64,
-    /// Largest radius [m].
+    /// Largest radius \[m\].
     pub r_max: f64,
     /// Share of the total mass [-] (normalised over the classes).
     pub mass_share: Option<f64>,
@@ -284,7 +303,7 @@ pub struct ClassSpec {
 pub struct SizeDistributionSpec {
     /// Radius classes (default: Table 3:3).
     pub classes: Option<Vec<ClassSpec>>,
-    /// Explicit radii [m], one per particle (instead of `classes`).
+    /// Explicit radii \[m\], one per particle (instead of `classes`).
     pub radii: Option<Vec<f64>>,
 }
 
@@ -304,10 +323,11 @@ pub struct FormationSpec {
     pub steps_per_contact: f64,
     /// Impact speed of that contact time, a bound on formation speeds [m/s].
     pub reference_speed: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
-    /// Cap on each stage's simulated time [s].
+    /// Cap on each stage's simulated time \[s\].
     pub max_stage_time: f64,
+    /// When the forming agglomerate counts as at rest.
     pub rest: RestCriterion,
 }
 
@@ -337,12 +357,13 @@ pub struct WettingSpec {
     pub liquid_content: Option<f64>,
     /// Fraction of the engine's stable-step estimate taken as the step (the step rule) [-].
     pub step_fraction: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
     /// Time integration of the viscous damping.
     pub viscous_integration: ViscousIntegration,
-    /// Cap on simulated time [s].
+    /// Cap on simulated time \[s\].
     pub max_time: f64,
+    /// When the wetted agglomerate counts as at rest.
     pub rest: RestCriterion,
 }
 
@@ -367,7 +388,7 @@ impl Default for WettingSpec {
 pub struct StoppingSpec {
     /// Simulated time before the plateau test, in units of t [-].
     pub min_time_factor: f64,
-    /// Shortest plateau window [s].
+    /// Shortest plateau window \[s\].
     pub window_min: f64,
     /// Plateau window in units of R/V, if longer than `window_min` [-].
     pub window_factor: f64,
@@ -416,26 +437,27 @@ impl StoppingSpec {
 pub struct ImpactSpec {
     /// Impact speed (`capdem impact` needs it here or as `--velocity`) [m/s].
     pub velocity: Option<f64>,
-    /// Initial gap between the wall and the lowest sphere surface [m].
+    /// Initial gap between the wall and the lowest sphere surface \[m\].
     pub gap: f64,
     /// Steps per eq-61 Hertz contact time of the stiffest likely contact (the dry step rule).
     pub steps_per_contact: f64,
     /// Wet: at most this fraction of the engine's stable-step estimate [-].
     pub wet_step_fraction: f64,
-    /// Fixed time step instead of the rule [s].
+    /// Fixed time step instead of the rule \[s\].
     pub time_step: Option<f64>,
     /// Time integration of the viscous damping (wet).
     pub viscous_integration: ViscousIntegration,
     /// Relative residual of the conjugate gradients (`implicit_global_iterative`) [-].
     pub cg_tolerance: f64,
-    /// Simulated time between analysis samples [s].
+    /// Simulated time between analysis samples \[s\].
     pub sample_interval: f64,
     /// Samples between dumps (0: the first and last only).
     pub dump_every: u64,
     /// Samples between checkpoints (0: none).
     pub checkpoint_every: u64,
-    /// Fixed time cap instead of the stopping rule's [s].
+    /// Fixed time cap instead of the stopping rule's \[s\].
     pub max_time: Option<f64>,
+    /// When the impact has reached its plateau (thesis 3.4: "until asymptotic values").
     pub stopping: StoppingSpec,
 }
 
@@ -462,7 +484,7 @@ impl Default for ImpactSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
-    /// A point of the plane [m].
+    /// A point of the plane \[m\].
     pub point: Vec<f64>,
     /// Normal towards the particles [-].
     pub normal: Vec<f64>,
@@ -472,7 +494,7 @@ pub struct WallSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleSpec {
-    /// Centre [m].
+    /// Centre \[m\].
     pub position: Vec<f64>,
     /// Velocity [m/s].
     #[serde(default)]
@@ -480,7 +502,7 @@ pub struct ParticleSpec {
     /// Angular velocity [rad/s].
     #[serde(default)]
     pub angular_velocity: Option<Vec<f64>>,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
     /// Index into `particle_materials`.
     #[serde(default)]
@@ -494,38 +516,50 @@ pub struct Scene {
     /// Explicit-particle scenes: the contact law preset.
     #[serde(default)]
     pub law: Option<LawKind>,
-    /// Explicit-particle scenes: the fixed time step [s].
+    /// Explicit-particle scenes: the fixed time step \[s\].
     #[serde(default)]
     pub time_step: Option<f64>,
     /// Explicit-particle scenes: initial surface liquid α_s, a fraction of each particle's
     /// volume [-].
     #[serde(default)]
     pub liquid_content: Option<f64>,
+    /// The law presets of formation, dry and wet runs.
     #[serde(default)]
     pub laws: LawsSpec,
+    /// The modelling conventions the thesis does not print (docs/model.md §5).
     #[serde(default)]
     pub conventions: ConventionsSpec,
     /// Particle materials (the pipeline uses the first).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub particle_materials: Vec<MaterialSpec>,
+    /// The wall's solid (Table 3:1: glass).
     #[serde(default)]
     pub wall_material: MaterialSpec,
+    /// Restitution and friction of particle–particle contacts.
     #[serde(default)]
     pub particle_particle: InteractionSpec,
+    /// Restitution and friction of particle–wall contacts.
     #[serde(default)]
     pub particle_wall: InteractionSpec,
+    /// The liquid of wet scenes.
     #[serde(default)]
     pub liquid: LiquidSpec,
+    /// The particle radii (default: Table 3:3).
     #[serde(default)]
     pub size_distribution: SizeDistributionSpec,
+    /// Formation of the dry agglomerate.
     #[serde(default)]
     pub formation: FormationSpec,
+    /// Wetting of the dry agglomerate.
     #[serde(default)]
     pub wetting: WettingSpec,
+    /// The wall impact.
     #[serde(default)]
     pub impact: ImpactSpec,
+    /// Explicit-particle scenes: the wall, if any.
     #[serde(default)]
     pub wall: Option<WallSpec>,
+    /// Explicit-particle scenes: the particles.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub particles: Vec<ParticleSpec>,
 }
@@ -549,7 +583,7 @@ fn vector(field: &str, v: &[f64]) -> Result<Vec3, InputError> {
 
 impl Scene {
     /// The thesis's scene, every key set (Tables 3:1, 3:3; thesis 3.3, 3.4 and capdem's choices
-    /// where it prints none: see [`reference`]).
+    /// where it prints none: see [`mod@reference`]).
     pub fn thesis() -> Self {
         let m = Materials::table_3_1();
         let l = m.liquid;
