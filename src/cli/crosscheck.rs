@@ -91,6 +91,15 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             }
             Ok(())
         }
-        LammpsCheck::Impact(a) => crate::reference::impact::run_cli(a),
+        LammpsCheck::Impact(a) => {
+            crate::reference::impact::cross_check_impact(crate::reference::impact::ImpactRequest {
+                agglomerate: a.agglomerate,
+                velocity: a.velocity,
+                output: a.output,
+                radius_classes: a.radius_classes,
+                end_time: a.end_time,
+                conventions: a.conventions,
+            })
+        }
     }
 }

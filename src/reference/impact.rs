@@ -24,7 +24,6 @@ use super::lammps::{Lammps, LammpsError};
 use super::mapping::{Mapping, RadiusClasses, lammps_break_separation};
 use crate::agglomerate::formation::AgglomerateFile;
 use crate::analysis::{AnalysisInput, AnalysisSettings, Summary, analyse, normalise_bonds};
-use crate::cli::crosscheck::ImpactArgs;
 use crate::contact::{Conventions, ConventionsPreset};
 use crate::engine::ViscousIntegration;
 use crate::error::{InputError, check};
@@ -348,7 +347,26 @@ pub fn render(c: &Comparison) -> String {
     s
 }
 
-pub fn run_cli(a: ImpactArgs) -> Result<(), Box<dyn std::error::Error>> {
+/// One impact cross-check to run (`capdem crosscheck lammps impact`'s arguments).
+#[derive(Debug, Clone)]
+pub struct ImpactRequest {
+    /// Dry agglomerate file (`capdem form`).
+    pub agglomerate: std::path::PathBuf,
+    /// Impact speed \[m/s\].
+    pub velocity: f64,
+    /// Output directory (both summaries, the LAMMPS input, the final states).
+    pub output: std::path::PathBuf,
+    /// Radius classes for LAMMPS's per-type damping calibration, \[1, 64\].
+    pub radius_classes: usize,
+    /// End time \[s\] (`None`: the time at which capdem's stopping rule ends its run).
+    pub end_time: Option<f64>,
+    /// capdem's conventions: the agglomerate's own, or a preset in place of its keys.
+    pub conventions: ConventionsPreset,
+}
+
+/// Runs one impact in capdem and in LAMMPS from the same state, step and end time, and
+/// writes both summaries side by side into `a.output`.
+pub fn cross_check_impact(a: ImpactRequest) -> Result<(), Box<dyn std::error::Error>> {
     check(
         "--radius-classes",
         a.radius_classes as f64,
