@@ -12,6 +12,7 @@ pub mod dt_study;
 pub mod engine;
 pub mod error;
 pub mod export;
+pub mod formulas;
 pub mod golden;
 pub mod impact;
 pub mod io;

@@ -278,12 +278,14 @@ pub struct PairMaterial {
 impl PairMaterial {
     /// The pair of solids `a` and `b` with `interaction`'s coefficients.
     pub fn new(a: &Material, b: &Material, interaction: &Interaction) -> Self {
-        let e_star = 1.0
-            / ((1.0 - a.poisson_ratio.powi(2)) / a.young_modulus
-                + (1.0 - b.poisson_ratio.powi(2)) / b.young_modulus);
-        let g_star = 1.0
-            / (2.0 * (2.0 - a.poisson_ratio) * (1.0 + a.poisson_ratio) / a.young_modulus
-                + 2.0 * (2.0 - b.poisson_ratio) * (1.0 + b.poisson_ratio) / b.young_modulus);
+        let (e_a, nu_a, e_b, nu_b) = (
+            a.young_modulus,
+            a.poisson_ratio,
+            b.young_modulus,
+            b.poisson_ratio,
+        );
+        let e_star = crate::formulas::effective_modulus(e_a, nu_a, e_b, nu_b);
+        let g_star = crate::formulas::effective_shear_modulus(e_a, nu_a, e_b, nu_b);
         PairMaterial {
             e_star,
             g_star,

@@ -69,7 +69,7 @@ pub enum BondModel {
 
 /// Effective modulus of a pair, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (eq 10) \[Pa\].
 pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
-    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+    crate::formulas::effective_modulus(e1, nu1, e2, nu2)
 }
 
 impl BondModel {
@@ -176,7 +176,7 @@ impl BondModel {
             BondModel::Dry {
                 interface_energy_pw,
                 ..
-            } => 1.5 * PI * r * interface_energy_pw,
+            } => crate::formulas::jkr_pull_off_force(interface_energy_pw, r),
             BondModel::Wet {
                 surface_tension,
                 contact_angle_pw,
@@ -216,7 +216,7 @@ impl BondModel {
 
 /// JKR equilibrium contact radius a0 = (9πWR*²/(2E*))^{1/3} (eq 15, cube root restored) \[m\].
 pub fn jkr_equilibrium_radius(r_star: f64, w: f64, e_star: f64) -> f64 {
-    (9.0 * PI * w * r_star * r_star / (2.0 * e_star)).cbrt()
+    crate::formulas::jkr_equilibrium_radius(w, r_star, e_star)
 }
 
 /// Dry bond energy |E_bond| = 0.6πa0²W (eq 68, Israelachvili 2011) \[J\]; the thesis prints it

@@ -123,6 +123,35 @@ pub fn willett_rupture_equal(capillary_radius: f64, volume: f64, contact_angle: 
     (1.0 + 0.5 * contact_angle) * (v.cbrt() + 0.1 * v.powf(2.0 / 3.0)) * capillary_radius
 }
 
+/// Two radii count as equal (eq 53 instead of eq 52) within this relative difference: the
+/// one equal-radii rule of Willett's choice (docs/model.md §3.5), for the engine, the
+/// golden tables, the accuracy maps and `capdem bridge rupture`.
+pub const EQUAL_RADII_TOLERANCE: f64 = 1e-9;
+
+/// Whether radii `r_i` and `r_j` count as equal for Willett's choice ([`EQUAL_RADII_TOLERANCE`]).
+pub fn radii_equal(r_i: f64, r_j: f64) -> bool {
+    let (small, large) = if r_i < r_j { (r_i, r_j) } else { (r_j, r_i) };
+    large - small <= EQUAL_RADII_TOLERANCE * large
+}
+
+/// Willett's rupture distance as the thesis applies it (eqs 52/53, Appendix A.2/A.3) \[m\]:
+/// eq 53 for equal spheres ([`radii_equal`]), eq 52 with ρ = R_small/R_large for unequal
+/// ones, and eq 52 with ρ = 0 and R = 2R_i for the wall (`r_j = None`); R of eq 45.
+pub fn willett_rupture(r_i: f64, r_j: Option<f64>, volume: f64, contact_angle: f64) -> f64 {
+    let r = capillary_radius(r_i, r_j);
+    match r_j {
+        None => willett_rupture_unequal(r, volume, contact_angle, 0.0),
+        Some(r_j) => {
+            let (small, large) = if r_i < r_j { (r_i, r_j) } else { (r_j, r_i) };
+            if radii_equal(r_i, r_j) {
+                willett_rupture_equal(r, volume, contact_angle)
+            } else {
+                willett_rupture_unequal(r, volume, contact_angle, small / large)
+            }
+        }
+    }
+}
+
 /// Rupture distance of Lian et al. (1993), eq 51: S_c/R = (1 + θ/2) V*^{1/3} \[m\].
 pub fn lian_rupture(capillary_radius: f64, volume: f64, contact_angle: f64) -> f64 {
     let v = volume / capillary_radius.powi(3);

@@ -382,15 +382,8 @@ fn rupture(a: RuptureArgs) -> Result<(), Box<dyn std::error::Error>> {
             let spec = BridgeSpec::new(a.pair.r1, r2, a.volume, 0.0, theta, 0.073);
             young_laplace::rupture(&spec, options(&a.solver))?.distance
         }
-        RuptureModel::Willett => cf::rupture_checked("willett", r, a.volume, || match r2 {
-            Some(r2) if r2 == a.pair.r1 => cf::willett_rupture_equal(r, a.volume, theta),
-            Some(r2) => cf::willett_rupture_unequal(
-                r,
-                a.volume,
-                theta,
-                a.pair.r1.min(r2) / a.pair.r1.max(r2),
-            ),
-            None => cf::willett_rupture_unequal(r, a.volume, theta, 0.0),
+        RuptureModel::Willett => cf::rupture_checked("willett", r, a.volume, || {
+            cf::willett_rupture(a.pair.r1, r2, a.volume, theta)
         })?,
         RuptureModel::Lian => {
             cf::rupture_checked("lian", r, a.volume, || cf::lian_rupture(r, a.volume, theta))?

@@ -59,8 +59,7 @@ impl BridgeModel for NoBridge {
     }
 }
 
-/// Two radii count as equal (eq 53 instead of eq 52) within this relative difference.
-pub const EQUAL_RADII_TOLERANCE: f64 = 1e-9;
+pub use crate::capillary::closed_form::EQUAL_RADII_TOLERANCE;
 
 /// Constant-volume pendular bridge, particle–particle and particle–wall.
 ///
@@ -129,18 +128,7 @@ impl PendularBridge {
         volume: f64,
         contact_angle: f64,
     ) -> f64 {
-        let r = cf::capillary_radius(r_i, r_j);
-        match r_j {
-            None => cf::willett_rupture_unequal(r, volume, contact_angle, 0.0),
-            Some(r_j) => {
-                let (small, large) = if r_i < r_j { (r_i, r_j) } else { (r_j, r_i) };
-                if large - small <= EQUAL_RADII_TOLERANCE * large {
-                    cf::willett_rupture_equal(r, volume, contact_angle)
-                } else {
-                    cf::willett_rupture_unequal(r, volume, contact_angle, small / large)
-                }
-            }
-        }
+        cf::willett_rupture(r_i, r_j, volume, contact_angle)
     }
 
     /// This model's rupture distance of a bridge of `volume` between these bodies [m].
@@ -362,6 +350,14 @@ impl SubModel for NaseViscous {
 }
 
 impl NaseViscous {
+    /// Nase's tangential coefficient of eq 56, 8/15 ln(R*/H) + 0.9588 (dimensionless), at
+    /// `r_over_h` = R*/H: the one definition, for the force, its damping and the engine's
+    /// stable-step bound.
+    #[inline]
+    pub fn tangential_coefficient(r_over_h: f64) -> f64 {
+        8.0 / 15.0 * r_over_h.ln() + 0.9588
+    }
+
     /// Lubrication gap H = max(gap, H_min) [m].
     pub fn clamped_gap(k: &Kinematics, liquid: &Liquid) -> f64 {
         k.gap().max(liquid.min_separation_ratio * k.reduced_radius)
@@ -384,7 +380,7 @@ impl ViscousModel for NaseViscous {
         let h = Self::clamped_gap(k, liquid);
         let base = 6.0 * PI * liquid.viscosity * r;
         let normal = base * k.normal_velocity() * r / h;
-        let tangential = -(8.0 / 15.0 * (r / h).ln() + 0.9588) * base * k.tangential_velocity();
+        let tangential = -Self::tangential_coefficient(r / h) * base * k.tangential_velocity();
         (normal, tangential)
     }
 
@@ -402,7 +398,7 @@ impl ViscousModel for NaseViscous {
         }
         let r = k.reduced_radius;
         let h = Self::clamped_gap(k, liquid);
-        (8.0 / 15.0 * (r / h).ln() + 0.9588) * 6.0 * PI * liquid.viscosity * r
+        Self::tangential_coefficient(r / h) * 6.0 * PI * liquid.viscosity * r
     }
 }
 

@@ -89,12 +89,16 @@ impl JkrGeometry {
 
     /// F_c = (3/2) π W R* \[N\] (eq 14).
     pub fn pull_off_force(&self) -> f64 {
-        1.5 * PI * self.surface_energy * self.reduced_radius
+        crate::formulas::jkr_pull_off_force(self.surface_energy, self.reduced_radius)
     }
 
     /// a0 = (9πWR*²/(2E*))^{1/3} \[m\] (eq 15).
     pub fn equilibrium_radius(&self) -> f64 {
-        (9.0 * PI * self.surface_energy * self.reduced_radius.powi(2) / (2.0 * self.e_star)).cbrt()
+        crate::formulas::jkr_equilibrium_radius(
+            self.surface_energy,
+            self.reduced_radius,
+            self.e_star,
+        )
     }
 
     /// δ_c = −(3/4)(π²W²R*/E*²)^{1/3} \[m\] (≤ 0).

@@ -18,7 +18,7 @@
 use crate::agglomerate::characterise::equivalent_radius;
 use crate::agglomerate::formation::AgglomerateFile;
 use crate::analysis::{BondModel, bond_stats, normalise_bonds, total_bond_energy};
-use crate::engine::{ContactId, Simulation, SimulationError};
+use crate::engine::{Simulation, SimulationError};
 use crate::impact::run::Impact;
 use std::time::Instant;
 
@@ -27,22 +27,7 @@ pub const ENERGY_GAIN_LIMIT: f64 = 1.05;
 /// Relative velocity perturbation of the twin reference run.
 pub const TWIN_PERTURBATION: f64 = 1e-9;
 
-/// Bonds (particle pairs) and wall contacts of the live state, as the analysis counts them
-/// (src/analysis/mod.rs: JKR contacts and liquid bridges; particles held by the wall).
-pub fn bonds_and_wall_contacts(sim: &Simulation) -> (Vec<(u32, u32)>, Vec<u32>) {
-    let mut bonds = Vec::new();
-    let mut wall = Vec::new();
-    for b in sim.bonds() {
-        match b.contact {
-            ContactId::Pair(i, j) => bonds.push((i, j)),
-            ContactId::Wall(i) => wall.push(i),
-        }
-    }
-    bonds.sort_unstable();
-    wall.sort_unstable();
-    wall.dedup();
-    (bonds, wall)
-}
+pub use crate::impact::bonds_and_wall_contacts;
 
 /// The impact observables at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

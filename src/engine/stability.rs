@@ -97,8 +97,9 @@ impl Simulation {
                 // The tangential viscous term (eq 56 at H_min) is explicit under every
                 // treatment: 2 m_t/c_t with m_t = 2/7 m* (sliding with rolling). ≈ 57× the
                 // normal bound, so it binds only once the normal term is implicit.
-                let c_t = (8.0 / 15.0 * (1.0 / liq.min_separation_ratio).ln() + 0.9588)
-                    * 6.0
+                let c_t = crate::contact::NaseViscous::tangential_coefficient(
+                    1.0 / liq.min_separation_ratio,
+                ) * 6.0
                     * PI
                     * liq.viscosity
                     * r_eff;

@@ -63,13 +63,13 @@ impl Pair {
     }
     /// Eq 10: 1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j.
     pub fn effective_modulus(&self, m: &Materials) -> f64 {
-        let p = (1.0 - m.particle_poisson.powi(2)) / m.particle_modulus;
-        let other = if self.is_wall() {
-            (1.0 - m.wall_poisson.powi(2)) / m.wall_modulus
+        let (e, nu) = (m.particle_modulus, m.particle_poisson);
+        let (e_other, nu_other) = if self.is_wall() {
+            (m.wall_modulus, m.wall_poisson)
         } else {
-            p
+            (e, nu)
         };
-        1.0 / (p + other)
+        crate::formulas::effective_modulus(e, nu, e_other, nu_other)
     }
     /// Interface energy of the pair: W_p, or √(W_p W_w) for the wall (eq 58).
     pub fn interface_energy(&self, m: &Materials) -> f64 {
@@ -150,7 +150,7 @@ pub fn rupture_distance(pair: &Pair, liquid_content: f64, law: RuptureLaw, m: &M
 /// eq 52 for unequal spheres and the wall.
 pub fn thesis_rupture_law(pair: &Pair) -> RuptureLaw {
     match pair.r2 {
-        Some(r2) if r2 == pair.r1 => RuptureLaw::WillettEqual,
+        Some(r2) if closed_form::radii_equal(r2, pair.r1) => RuptureLaw::WillettEqual,
         _ => RuptureLaw::WillettUnequal,
     }
 }
@@ -209,8 +209,11 @@ pub fn oscillator_period_eq62(pair: &Pair, m: &Materials, speed: f64) -> f64 {
 /// JKR equilibrium contact radius, eq 15 with its cube root (spec §3):
 /// a0 = (9πWR*²/(2E*))^{1/3} [m].
 pub fn jkr_equilibrium_radius(pair: &Pair, m: &Materials) -> f64 {
-    let r = pair.reduced_radius();
-    (9.0 * PI * pair.interface_energy(m) * r * r / (2.0 * pair.effective_modulus(m))).cbrt()
+    crate::formulas::jkr_equilibrium_radius(
+        pair.interface_energy(m),
+        pair.reduced_radius(),
+        pair.effective_modulus(m),
+    )
 }
 
 /// Dry bond energy, eq 68: E = 0.6 π a0² W [J] (magnitude; the thesis prints −).

@@ -38,7 +38,10 @@ pub fn wall_contacts_of_state(state: &SimulationState, law: LawKind) -> Vec<u32>
         .collect()
 }
 
-/// Particle–particle bonds and wall contacts of a live simulation.
+/// Particle–particle bonds and wall contacts of a live simulation, as the analysis counts
+/// them (JKR contacts and liquid bridges; particles held by the wall): pairs in (i, j) order
+/// and wall contacts in particle order, each once (the engine's contact order,
+/// [`Simulation::contacts`]), so no sort is needed.
 pub fn bonds_and_wall_contacts(sim: &Simulation) -> (Vec<(u32, u32)>, Vec<u32>) {
     let (mut pairs, mut wall) = (Vec::new(), Vec::new());
     for b in sim.bonds() {

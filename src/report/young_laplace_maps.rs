@@ -98,12 +98,7 @@ fn rabinovich(r1: f64, r2: Option<f64>, v: f64, s: f64, theta: f64) -> f64 {
 /// Willett's rupture distance as the thesis applies it: eq 53 for equal spheres, eq 52 with
 /// R_small/R_large for unequal ones and 0 for the wall.
 fn willett(r1: f64, r2: Option<f64>, v: f64, theta: f64) -> f64 {
-    let r = cf::capillary_radius(r1, r2);
-    match r2 {
-        Some(r2) if (r2 - r1).abs() < 1e-12 * r1 => cf::willett_rupture_equal(r, v, theta),
-        Some(r2) => cf::willett_rupture_unequal(r, v, theta, r1.min(r2) / r1.max(r2)),
-        None => cf::willett_rupture_unequal(r, v, theta, 0.0),
-    }
+    cf::willett_rupture(r1, r2, v, theta)
 }
 
 fn rel(a: f64, reference: f64) -> f64 {
