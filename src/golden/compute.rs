@@ -1,7 +1,5 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! capdem's counterparts of the thesis's printed numbers, with the project's conventions
-//! (spec §3–§5): reduced radius R*, eq-10 modulus E*, reduced mass m*, eq-45 capillary
+//! (docs/model.md §1.2, §3, §6): reduced radius R*, eq-10 modulus E*, reduced mass m*, eq-45 capillary
 //! radius for bridges, 16 % of each particle's liquid to a bridge. SI throughout.
 
 use super::data::Materials;
@@ -16,20 +14,25 @@ pub const MAX_IMPACT_SPEED: f64 = 5.2;
 /// The thesis's step as a fraction of the time scale (3.3.2.3: "1 %").
 pub const DT_FRACTION: f64 = 0.01;
 
-/// A contact: two particles of radius r1, r2 [m], or a particle and the wall (`r2 = None`).
+/// A contact: two particles of radius r1, r2 \[m\], or a particle and the wall (`r2 = None`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pair {
+    /// Radius of the first particle \[m\].
     pub r1: f64,
+    /// Radius of the second particle \[m\]; `None`: the wall.
     pub r2: Option<f64>,
 }
 
 impl Pair {
+    /// Two particles of radius `r1`, `r2` \[m\].
     pub fn particles(r1: f64, r2: f64) -> Self {
         Pair { r1, r2: Some(r2) }
     }
+    /// A particle of radius `r1` \[m\] and the wall.
     pub fn wall(r1: f64) -> Self {
         Pair { r1, r2: None }
     }
+    /// Whether the second body is the wall.
     pub fn is_wall(&self) -> bool {
         self.r2.is_none()
     }
@@ -41,6 +44,7 @@ impl Pair {
     pub fn capillary_radius(&self) -> f64 {
         closed_form::capillary_radius(self.r1, self.r2)
     }
+    /// The smaller of the two radii (wall: r1) \[m\].
     pub fn smaller_radius(&self) -> f64 {
         self.r2.map_or(self.r1, |r2| self.r1.min(r2))
     }
@@ -48,6 +52,7 @@ impl Pair {
     pub fn size_ratio(&self) -> f64 {
         self.r2.map_or(0.0, |r2| self.r1.min(r2) / self.r1.max(r2))
     }
+    /// Masses of the two particles \[kg\] (second `None`: the wall).
     pub fn masses(&self, m: &Materials) -> (f64, Option<f64>) {
         (
             sphere_mass(self.r1, m.density),
@@ -86,15 +91,17 @@ impl Pair {
     }
 }
 
+/// Volume of a sphere of radius `r`: (4/3)πr³ \[m³\].
 pub fn sphere_volume(r: f64) -> f64 {
     4.0 / 3.0 * PI * r.powi(3)
 }
 
+/// Mass of a sphere of radius `r` \[m\] and `density` \[kg/m³\] \[kg\].
 pub fn sphere_mass(r: f64, density: f64) -> f64 {
     density * sphere_volume(r)
 }
 
-/// Tabor number μ_T = (R W² / (E² D0³))^{1/3} (Tabor 1977; thesis line 1924).
+/// Tabor number μ_T = (R W² / (E² D0³))^{1/3} (Tabor 1977; thesis 3.3.1.1; docs/model.md §2.3).
 pub fn tabor_number(radius: f64, energy: f64, modulus: f64, d0: f64) -> f64 {
     (radius * energy * energy / (modulus * modulus * d0.powi(3))).cbrt()
 }
@@ -109,7 +116,7 @@ pub fn tabor_of_pair(pair: &Pair, m: &Materials) -> f64 {
     )
 }
 
-/// Formation distance of a pair [m], eqs 47–50: the sum of both particles' film
+/// Formation distance of a pair \[m\], eqs 47–50: the sum of both particles' film
 /// thicknesses (wall: the particle's alone).
 pub fn formation_distance(pair: &Pair, liquid_content: f64) -> f64 {
     closed_form::formation_distance(pair.r1, liquid_content)
@@ -129,7 +136,7 @@ pub enum RuptureLaw {
     Lian,
 }
 
-/// Rupture distance S_c [m] of the pair's bridge (volume [`Pair::bridge_volume`], eq-45
+/// Rupture distance S_c \[m\] of the pair's bridge (volume [`Pair::bridge_volume`], eq-45
 /// radius, effective angle θ of both surfaces).
 pub fn rupture_distance(pair: &Pair, liquid_content: f64, law: RuptureLaw, m: &Materials) -> f64 {
     let (r, v, theta) = (
@@ -146,7 +153,7 @@ pub fn rupture_distance(pair: &Pair, liquid_content: f64, law: RuptureLaw, m: &M
     }
 }
 
-/// The thesis's choice of law (spec §4, Appendix A.2/A.3): eq 53 for equal spheres,
+/// The thesis's choice of law (docs/model.md §3.5; thesis Appendix A.2/A.3): eq 53 for equal spheres,
 /// eq 52 for unequal spheres and the wall.
 pub fn thesis_rupture_law(pair: &Pair) -> RuptureLaw {
     match pair.r2 {
@@ -155,7 +162,7 @@ pub fn thesis_rupture_law(pair: &Pair) -> RuptureLaw {
     }
 }
 
-/// The exact constant-volume rupture distance S_c [m] of the pair: the fold of the
+/// The exact constant-volume rupture distance S_c \[m\] of the pair: the fold of the
 /// Young–Laplace family ([`crate::capillary::young_laplace::rupture`], rk8pd at its default
 /// tolerance 1e-10), same bridge volume and contact angle as the closed forms. `None` when
 /// the solver refuses the bridge (its typed error is then the explanation).
@@ -183,7 +190,7 @@ pub fn printed_rupture_scale(pair: &Pair) -> f64 {
     }
 }
 
-/// Eq 61 contact time [s] of the pair at `speed`, capdem conventions.
+/// Eq 61 contact time \[s\] of the pair at `speed`, capdem conventions.
 pub fn contact_time_eq61(pair: &Pair, m: &Materials, speed: f64) -> f64 {
     timestep::hertz_contact_time(
         pair.reduced_mass(m),
@@ -194,7 +201,7 @@ pub fn contact_time_eq61(pair: &Pair, m: &Materials, speed: f64) -> f64 {
 }
 
 /// Physical eq 62: oscillator period with the Hertz stiffness S_n (eq 8) at the maximum
-/// overlap of an impact at `speed` [s].
+/// overlap of an impact at `speed` \[s\].
 pub fn oscillator_period_eq62(pair: &Pair, m: &Materials, speed: f64) -> f64 {
     timestep::TimeScales::of_contact(
         pair.reduced_mass(m),
@@ -206,33 +213,33 @@ pub fn oscillator_period_eq62(pair: &Pair, m: &Materials, speed: f64) -> f64 {
     .oscillator_period
 }
 
-/// JKR equilibrium contact radius, eq 15 with its cube root (spec §3):
-/// a0 = (9πWR*²/(2E*))^{1/3} [m].
+/// JKR equilibrium contact radius, eq 15 with its cube root (docs/model.md §2.3):
+/// a0 = (9πWR*²/(2E*))^{1/3} \[m\].
 pub fn jkr_equilibrium_radius(pair: &Pair, m: &Materials) -> f64 {
     let r = pair.reduced_radius();
     (9.0 * PI * pair.interface_energy(m) * r * r / (2.0 * pair.effective_modulus(m))).cbrt()
 }
 
-/// Dry bond energy, eq 68: E = 0.6 π a0² W [J] (magnitude; the thesis prints −).
+/// Dry bond energy, eq 68: E = 0.6 π a0² W \[J\] (magnitude; the thesis prints −).
 pub fn dry_bond_energy(pair: &Pair, m: &Materials) -> f64 {
     0.6 * PI * jkr_equilibrium_radius(pair, m).powi(2) * pair.interface_energy(m)
 }
 
-/// Capillary force in contact [N]: eq 60 with the eq-45 radius (wall: eq 59).
+/// Capillary force in contact \[N\]: eq 60 with the eq-45 radius (wall: eq 59).
 pub fn wet_contact_force(pair: &Pair, m: &Materials) -> f64 {
     closed_form::contact_force(pair.capillary_radius(), m.contact_angle, m.surface_tension)
 }
 
 /// The equilibrium overlap δ_eq of eq 69, read as the Hertz overlap at which the elastic
 /// repulsion (eq 4) balances the constant capillary attraction in contact (eq 60):
-/// (4/3) E* √R* δ^{3/2} = F_cap → δ_eq = (3 F_cap / (4 E* √R*))^{2/3} [m].
+/// (4/3) E* √R* δ^{3/2} = F_cap → δ_eq = (3 F_cap / (4 E* √R*))^{2/3} \[m\].
 /// This is the rest overlap of an isolated wet pair, the analogue of the a0 of eq 68.
 pub fn wet_equilibrium_overlap(pair: &Pair, m: &Materials) -> f64 {
     let f = wet_contact_force(pair, m);
     (3.0 * f / (4.0 * pair.effective_modulus(m) * pair.reduced_radius().sqrt())).powf(2.0 / 3.0)
 }
 
-/// Wet bond energy, eq 69 as printed: E = 2πRγ cos θ δ_eq [J] with R of eq 45 and
+/// Wet bond energy, eq 69 as printed: E = 2πRγ cos θ δ_eq \[J\] with R of eq 45 and
 /// δ_eq of [`wet_equilibrium_overlap`].
 pub fn wet_bond_energy(pair: &Pair, m: &Materials) -> f64 {
     wet_contact_force(pair, m) * wet_equilibrium_overlap(pair, m)

@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::invalid_html_tags)]
 //! Printed-against-computed tables and their Markdown/CSV rendering.
 
 use super::data::Printed;
@@ -20,6 +18,7 @@ pub enum Mark {
 }
 
 impl Mark {
+    /// Compares `computed` with `printed` at the printed precision.
     pub fn of(printed: Option<&Printed>, computed: Option<f64>) -> Mark {
         match (printed, computed) {
             (Some(p), Some(c)) if p.agrees_rounded(c) => Mark::Agrees,
@@ -28,6 +27,7 @@ impl Mark {
             _ => Mark::NotCompared,
         }
     }
+    /// The mark in a Markdown table (`ok`, `trunc`, `**DIFF**`, empty).
     pub fn symbol(self) -> &'static str {
         match self {
             Mark::Agrees => "ok",
@@ -36,6 +36,7 @@ impl Mark {
             Mark::NotCompared => "",
         }
     }
+    /// The mark in a CSV file (`ok`, `truncated`, `DIFF`, empty).
     pub fn csv(self) -> &'static str {
         match self {
             Mark::Agrees => "ok",
@@ -49,9 +50,13 @@ impl Mark {
 /// One quantity: printed, capdem's value, and optional further columns.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
+    /// Unique key of the quantity (the golden file's, e.g. `rupture_over_r/0.01%/44-11`).
     pub key: String,
+    /// Human-readable name of the quantity.
     pub label: String,
+    /// Unit of the printed and computed values (`-` for none).
     pub unit: String,
+    /// The thesis's printed value, if any.
     pub printed: Option<Printed>,
     /// capdem's value with the project's conventions, in `unit`.
     pub capdem: Option<f64>,
@@ -64,6 +69,7 @@ pub struct Row {
 }
 
 impl Row {
+    /// A row with nothing printed or computed yet.
     pub fn new(key: impl Into<String>, label: impl Into<String>, unit: impl Into<String>) -> Self {
         Row {
             key: key.into(),
@@ -76,17 +82,21 @@ impl Row {
             no_counterpart: false,
         }
     }
+    /// Sets the printed value.
     pub fn printed(mut self, p: Printed) -> Self {
         self.printed = Some(p);
         self
     }
+    /// Sets capdem's value, in `unit`.
     pub fn capdem(mut self, v: f64) -> Self {
         self.capdem = Some(v);
         self
     }
+    /// How capdem's value compares with the printed one.
     pub fn mark(&self) -> Mark {
         Mark::of(self.printed.as_ref(), self.capdem)
     }
+    /// How the thesis-reading value compares with the printed one.
     pub fn reading_mark(&self) -> Mark {
         Mark::of(self.printed.as_ref(), self.thesis_reading)
     }
@@ -99,16 +109,22 @@ impl Row {
     }
 }
 
-/// A golden table: one output file pair paper/tables/<id>.{md,csv}.
+/// A golden table: one output file pair `paper/tables/<id>.{md,csv}`.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Table {
+    /// File stem of the output (e.g. `table_3_1_materials`).
     pub id: String,
+    /// Title, the Markdown heading.
     pub title: String,
+    /// Where in the thesis the printed values are (section, table).
     pub source: String,
     /// Name of the thesis-reading column (what convention it uses), if the table has one.
     pub reading_column: Option<String>,
+    /// Names of the further columns ([`Row::extras`]).
     pub extra_columns: Vec<String>,
+    /// One row per quantity.
     pub rows: Vec<Row>,
+    /// Notes printed under the Markdown table.
     pub notes: Vec<String>,
 }
 
@@ -119,6 +135,7 @@ pub fn is_pending_column(name: &str) -> bool {
 }
 
 impl Table {
+    /// The rows whose capdem value differs from the print or only agrees by truncation.
     pub fn disagreements(&self) -> Vec<&Row> {
         self.rows
             .iter()

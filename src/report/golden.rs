@@ -1,4 +1,4 @@
-//! The golden tables written out: paper/tables/<id>.md and .csv (`capdem tables`). The
+//! The golden tables written out: `paper/tables/<id>.md` and `.csv` (`capdem tables`). The
 //! tables themselves are [`crate::golden::table`]'s.
 
 use crate::golden::table::{Table, is_pending_column};
@@ -13,6 +13,7 @@ fn cell(x: Option<f64>, column: &str, sig: usize) -> String {
 }
 
 impl Table {
+    /// The table as Markdown: title, source, one row per quantity with its mark, the notes.
     pub fn to_markdown(&self) -> String {
         let mut s = format!("# {}\n\nSource: {}\n\n", self.title, self.source);
         let mut head = vec!["quantity", "unit", "printed", "capdem", "rel. diff", "mark"];
@@ -63,6 +64,7 @@ impl Table {
         s
     }
 
+    /// The table as CSV: one line per row, numbers to 11 significant digits.
     pub fn to_csv(&self) -> String {
         let mut head = vec![
             "key", "quantity", "unit", "printed", "capdem", "rel_diff", "mark",
