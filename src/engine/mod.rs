@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! The DEM engine: spheres and an optional flat wall, velocity Verlet with rotation at a
 //! fixed time step, a Verlet neighbour list, and the scene's contact law.
 //!
@@ -211,16 +209,19 @@ impl Simulation {
         }
     }
 
+    /// The configuration it runs with (materials, wall, law, time step, conventions).
     pub fn config(&self) -> &SimConfig {
         &self.config
     }
+    /// The contact law of the scene.
     pub fn law(&self) -> LawKind {
         self.config.law
     }
+    /// The flat wall, if the scene has one.
     pub fn wall(&self) -> Option<&Wall> {
         self.config.wall.as_ref()
     }
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -228,11 +229,11 @@ impl Simulation {
     pub fn steps(&self) -> u64 {
         self.steps
     }
-    /// Time step [s].
+    /// Time step \[s\].
     pub fn time_step(&self) -> f64 {
         self.config.time_step
     }
-    /// Changes the time step (must be > 0) [s].
+    /// Changes the time step (must be > 0) \[s\].
     pub fn set_time_step(&mut self, dt: f64) -> Result<(), InputError> {
         self.config.time_step = check("time_step", dt, "(0, inf) s", |v| v > 0.0)?;
         Ok(())
@@ -245,7 +246,7 @@ impl Simulation {
     pub fn set_max_speed(&mut self, max_speed: f64) {
         self.max_speed = max_speed;
     }
-    /// Liquid each particle gives to one bridge [m³].
+    /// Liquid each particle gives to one bridge \[m³\].
     pub fn bridge_share(&self) -> &[f64] {
         &self.bridge_share
     }
@@ -267,6 +268,7 @@ impl Simulation {
     pub fn restore_viscous_integration(&mut self, integration: ViscousIntegration) {
         self.viscous_integration = integration;
     }
+    /// How the viscous damping is integrated.
     pub fn viscous_integration(&self) -> ViscousIntegration {
         self.viscous_integration
     }
@@ -277,6 +279,7 @@ impl Simulation {
         self.cg_tolerance = viscous::check_cg_tolerance("--cg-tolerance", tolerance)?;
         Ok(())
     }
+    /// Relative residual at which the conjugate gradients stop.
     pub fn cg_tolerance(&self) -> f64 {
         self.cg_tolerance
     }
@@ -396,7 +399,7 @@ impl Simulation {
         }
     }
 
-    /// Reduced radius R* of a contact (wall: R_i) [m].
+    /// Reduced radius R* of a contact (wall: R_i) \[m\].
     pub fn contact_reduced_radius(&self, contact: ContactId) -> f64 {
         let r = &self.particles.radius;
         match contact {
@@ -418,7 +421,7 @@ impl Simulation {
         z
     }
 
-    /// Kinetic energy, translational plus rotational [J].
+    /// Kinetic energy, translational plus rotational \[J\].
     pub fn kinetic_energy(&self) -> f64 {
         let p = &self.particles;
         (0..p.len())
@@ -429,7 +432,7 @@ impl Simulation {
             .sum()
     }
 
-    /// Total liquid: free on particles plus held in bridges [m³].
+    /// Total liquid: free on particles plus held in bridges \[m³\].
     pub fn total_liquid(&self) -> f64 {
         let free: f64 = self.particles.liquid.iter().sum();
         let bridged: f64 = self

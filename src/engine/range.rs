@@ -4,7 +4,7 @@
 use super::*;
 
 impl Simulation {
-    /// Longest surface gap at which the scene's law can act [m]: its normal model's range
+    /// Longest surface gap at which the scene's law can act \[m\]: its normal model's range
     /// (JKR: the break overlap of its `jkr_break` convention, |δ_c| by default) for the largest
     /// reduced radius, and its bridge model's bound of the rupture distance
     /// ([`crate::contact::BridgeModel::range`]) over the largest bridge the scene's liquid
@@ -111,7 +111,7 @@ impl Simulation {
     }
 
     /// Liquid-bridge rupture distance this engine's law (its `bridge_rupture` convention)
-    /// would give a bridge of `volume` between particles i and j (`None`: the wall) [m];
+    /// would give a bridge of `volume` between particles i and j (`None`: the wall) \[m\];
     /// Willett's (eqs 52/53) for a dry law.
     pub fn rupture_distance(&self, i: usize, j: Option<usize>, volume: f64) -> f64 {
         let p = &self.particles;

@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! Deterministic clusters with contacts, for benchmarks and the time-step studies.
 //!
 //! A *lattice cluster* is a ball of face-centred-cubic sites with nearest-neighbour distance
@@ -17,11 +15,12 @@ use crate::engine::{SimConfig, Simulation, Wall};
 use crate::material::Materials;
 use crate::state::{Particles, Vec3};
 
-/// Parameters of [`lattice_cluster`].
+/// Parameters of a lattice cluster (module doc); [`LatticeCluster::build`] places it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LatticeCluster {
+    /// Number of particles (occupied sites).
     pub particles: usize,
-    /// Base radius r0 [m].
+    /// Base radius r0 \[m\].
     pub radius: f64,
     /// Relative radius jitter j (radii in [r0, r0 (1 + j))).
     pub radius_jitter: f64,
@@ -29,6 +28,7 @@ pub struct LatticeCluster {
     pub vacancy: f64,
     /// Density [kg/m³].
     pub density: f64,
+    /// Seed of the vacancies and the radius jitter.
     pub seed: u64,
 }
 
@@ -115,6 +115,7 @@ pub fn onto_wall(particles: &mut Particles, gap: f64, speed: f64) {
 pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
         let mut z = self.0;
@@ -210,7 +211,7 @@ pub fn normal_state(sim: &Simulation) -> (f64, f64) {
 }
 
 /// Runs a head-on collision until the bodies separate (or `max_steps`); returns the
-/// rebound-to-impact speed ratio, the contact duration [s], and whether they separated.
+/// rebound-to-impact speed ratio, the contact duration \[s\], and whether they separated.
 pub fn collide(sim: &mut Simulation, max_steps: u64) -> (f64, f64, bool) {
     let (v0, _) = normal_state(sim);
     let mut touching_steps = 0u64;
@@ -245,7 +246,7 @@ pub fn place(sim: &mut Simulation, overlap: f64) {
     }
 }
 
-/// Normal force on body 0 from body 1 / the wall, positive repulsive [N].
+/// Normal force on body 0 from body 1 / the wall, positive repulsive \[N\].
 pub fn normal_force(sim: &Simulation) -> f64 {
     match sim.wall() {
         Some(w) => sim.particles.force[0].dot(&w.normal),

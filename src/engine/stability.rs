@@ -57,7 +57,7 @@ impl Simulation {
         best.map(|(_, id)| id)
     }
 
-    /// Estimate of the largest stable time step [s]: the smaller of the per-contact bound of
+    /// Estimate of the largest stable time step \[s\]: the smaller of the per-contact bound of
     /// the last force evaluation (min over contacts of 2√(m*/k) and 2m*/c, the viscous part
     /// of c only with explicit viscous integration) and a bound from
     /// the materials for the smallest particle: Hertz at the peak overlap of an impact at the

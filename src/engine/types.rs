@@ -6,7 +6,7 @@ use super::*;
 /// A flat wall: the plane through `point` with unit `normal` pointing to the particles' side.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
-    /// A point of the plane [m].
+    /// A point of the plane \[m\].
     pub point: Vec3,
     /// Unit normal, towards the particles.
     pub normal: Vec3,
@@ -26,7 +26,7 @@ impl Wall {
         })
     }
 
-    /// Signed distance of `x` from the plane, positive on the particles' side [m].
+    /// Signed distance of `x` from the plane, positive on the particles' side \[m\].
     pub fn distance(&self, x: &Vec3) -> f64 {
         (x - self.point).dot(&self.normal)
     }
@@ -35,12 +35,15 @@ impl Wall {
 /// Everything a simulation needs besides its particles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
+    /// Particle and wall materials.
     pub materials: Materials,
+    /// The flat wall, if any.
     pub wall: Option<Wall>,
+    /// The contact law.
     pub law: LawKind,
     /// The law's conventions (options of its sub-models; [`LawKind::preset_conventions`]).
     pub conventions: Conventions,
-    /// Fixed time step [s].
+    /// Fixed time step \[s\].
     pub time_step: f64,
 }
 
@@ -60,18 +63,26 @@ impl SimConfig {
 /// Per-particle external force (e.g. the centripetal formation force of thesis 3.3.3).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub enum ExternalForce {
+    /// No external force.
     #[default]
     None,
-    /// A constant force on each particle [N].
+    /// A constant force on each particle \[N\].
     Constant(Vec<Vec3>),
-    /// A force of the given magnitude [N] on each particle, towards `centre` [m].
-    TowardPoint { centre: Vec3, magnitude: Vec<f64> },
+    /// A force of the given magnitude \[N\] on each particle, towards `centre` \[m\].
+    TowardPoint {
+        /// The point the force pulls towards \[m\].
+        centre: Vec3,
+        /// Magnitude of the force on each particle \[N\].
+        magnitude: Vec<f64>,
+    },
 }
 
 /// A contact, between two particles (i < j) or a particle and the wall.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum ContactId {
+    /// Particles i and j, i < j (indices into the particles).
     Pair(u32, u32),
+    /// Particle i and the wall.
     Wall(u32),
 }
 
@@ -89,14 +100,19 @@ impl std::fmt::Display for ContactId {
 pub enum BondKind {
     /// An attached JKR contact (possibly necking).
     Jkr,
-    /// A liquid bridge of this volume [m³].
-    LiquidBridge { volume: f64 },
+    /// A liquid bridge of this volume \[m³\].
+    LiquidBridge {
+        /// Liquid volume of the bridge \[m³\].
+        volume: f64,
+    },
 }
 
 /// A current bond: an attached JKR contact or a liquid bridge.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Bond {
+    /// The contact that is bonded.
     pub contact: ContactId,
+    /// What holds it.
     pub kind: BondKind,
 }
 
@@ -107,14 +123,23 @@ pub enum SimulationError {
         "simulation blew up at step {step} (t = {time:e} s): particle {particle}: {reason}; \
          contact {contact}; stable time step estimate {stable_time_step:e} s (current {time_step:e} s)"
     )]
+    /// A particle's position or velocity became non-finite, or its speed exceeded the
+    /// blow-up bound ([`Simulation::set_max_speed`]).
     BlowUp {
+        /// Step at which it was detected.
         step: u64,
+        /// Simulated time then \[s\].
         time: f64,
+        /// The first particle (lowest index) that failed.
         particle: usize,
+        /// Why: non-finite state or runaway speed.
         reason: String,
         /// The particle's contact with the largest overlap, if any ("none" otherwise).
         contact: ContactLabel,
+        /// The engine's stable time step estimate at that state \[s\]
+        /// ([`Simulation::stable_time_step_estimate`]).
         stable_time_step: f64,
+        /// The time step that was run \[s\].
         time_step: f64,
     },
 }
@@ -135,10 +160,13 @@ impl std::fmt::Display for ContactLabel {
 /// Serialisable dynamic state (for checkpoints): particles, time, contact history.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimulationState {
+    /// The particles: positions, velocities, radii, masses, free liquid.
     pub particles: Particles,
+    /// Simulated time \[s\].
     pub time: f64,
+    /// Steps taken.
     pub steps: u64,
-    /// Liquid each particle gives to a bridge [m³].
+    /// Liquid each particle gives to a bridge \[m³\].
     pub bridge_share: Vec<f64>,
     /// Every non-idle contact, sorted by id.
     pub contacts: Vec<(ContactId, ContactHistory)>,
