@@ -1,8 +1,6 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! Dry agglomerate formation (thesis 3.3.3), and the agglomerate file all later stages read.
 //!
-//! 1. Radii from the Table 3:3 distribution (seeded, [`SizeDistribution::sample_radii`]).
+//! 1. Radii from the Table 3:3 distribution (seeded, [`SizeDistribution::sample_radii`](crate::agglomerate::size_distribution::SizeDistribution::sample_radii)).
 //! 2. Random sequential non-overlapping insertion in a sphere, largest particles first (they
 //!    are the hardest to place), at a stated packing fraction (`insertion_packing`): the sphere
 //!    radius is (ΣV_p / φ_ins)^{1/3}·(3/4π)^{1/3}. The denser the start, the less distance the
@@ -59,12 +57,14 @@ pub use crate::scene::protocol::{
 /// Tracks the rest criterion over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RestTracker {
+    /// The criterion tracked (speed bound and trailing window).
     pub criterion: RestCriterion,
     /// Time since which every check passed [s].
     quiet_since: Option<f64>,
 }
 
 impl RestTracker {
+    /// A tracker that has seen no check yet.
     pub fn new(criterion: RestCriterion) -> Self {
         RestTracker {
             criterion,
@@ -149,20 +149,23 @@ pub fn stop_all(p: &mut Particles) {
 /// How one stage of a run to rest ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StageReport {
+    /// Stage name (`compaction`, `release`, `wetting`).
     pub name: String,
-    /// Simulated time of the stage [s].
+    /// Simulated time of the stage \[s\].
     pub duration: f64,
+    /// Time steps taken.
     pub steps: u64,
+    /// Whether the rest criterion was met (false: the stage hit its time cap).
     pub at_rest: bool,
     /// Largest particle speed seen [m/s].
     pub peak_speed: f64,
     /// Largest particle speed at the end [m/s].
     pub final_max_speed: f64,
-    /// Kinetic energy at the end [J].
+    /// Kinetic energy at the end \[J\].
     pub final_kinetic_energy: f64,
     /// Bonds at the end.
     pub bonds: usize,
-    /// Wall-clock time [s].
+    /// Wall-clock time \[s\].
     pub wall_seconds: f64,
 }
 
@@ -222,7 +225,7 @@ pub fn run_to_rest(
     })
 }
 
-/// 1/50 of the eq-61 Hertz contact time of two smallest particles at 1 m/s [s].
+/// 1/50 of the eq-61 Hertz contact time of two smallest particles at 1 m/s \[s\].
 pub fn formation_time_step(materials: &Materials, r_min: f64) -> f64 {
     formation_time_step_rule(
         materials,
@@ -233,7 +236,7 @@ pub fn formation_time_step(materials: &Materials, r_min: f64) -> f64 {
 }
 
 /// 1/`steps_per_contact` of the eq-61 Hertz contact time of two smallest particles at
-/// `reference_speed` [s] (the scene's formation step rule).
+/// `reference_speed` \[s\] (the scene's formation step rule).
 pub fn formation_time_step_rule(
     materials: &Materials,
     r_min: f64,
@@ -250,18 +253,25 @@ pub fn formation_time_step_rule(
 /// `capdem wet`, `capdem impact` and `capdem analyse` read (a [`crate::io::checkpoint`] file).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AgglomerateFile {
+    /// File format version ([`AGGLOMERATE_FILE_VERSION`]).
     pub version: u32,
+    /// Dry (JKR bonds) or wet (liquid bridges).
     pub kind: BondKind,
+    /// Contact law the agglomerate is simulated with from here on.
     pub law: LawKind,
+    /// Particle and wall materials.
     pub materials: Materials,
     /// Liquid volume per particle volume (0 for dry).
     pub liquid_content: f64,
+    /// The formation settings it was formed with.
     pub formation: FormationSettings,
-    /// Time step of the last stage [s].
+    /// Time step of the last stage \[s\].
     pub time_step: f64,
-    /// Radius of the insertion sphere [m].
+    /// Radius of the insertion sphere \[m\].
     pub insertion_radius: f64,
+    /// How each stage of formation (and wetting) ended.
     pub stages: Vec<StageReport>,
+    /// The particles at rest, their contacts and bridges.
     pub state: SimulationState,
     /// Conventions of `law` ([`crate::contact::Conventions`]).
     pub conventions: Conventions,
@@ -459,7 +469,7 @@ pub fn insert_in_sphere(
     Ok(centres)
 }
 
-/// The particles inserted at rest, and the insertion sphere radius [m] (Table 3:3 radii).
+/// The particles inserted at rest, and the insertion sphere radius \[m\] (Table 3:3 radii).
 pub fn initial_particles(
     settings: &FormationSettings,
     materials: &Materials,
@@ -497,7 +507,7 @@ pub fn initial_particles_of(
     Ok((p, container, class))
 }
 
-/// Force toward the centre on each particle: `factor` × g × the mean mass of its class [N].
+/// Force toward the centre on each particle: `factor` × g × the mean mass of its class \[N\].
 pub fn centripetal_magnitudes(p: &Particles, class: &[usize], factor: f64) -> Vec<f64> {
     let classes = class.iter().max().map_or(0, |c| c + 1);
     let (mut sum, mut count) = (vec![0.0; classes], vec![0usize; classes]);

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub struct RestCriterion {
     /// Largest particle speed allowed [m/s].
     pub max_speed: f64,
-    /// Trailing simulated time over which every check must pass [s].
+    /// Trailing simulated time over which every check must pass \[s\].
     pub window: f64,
     /// Steps between checks.
     pub check_every: u64,
@@ -56,16 +56,19 @@ impl RestCriterion {
 /// Formation settings (defaults: the thesis's, with the choices of the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FormationSettings {
+    /// Number of particles (thesis: 4000).
     pub particles: usize,
+    /// Seed of the radii and of the insertion positions.
     pub seed: u64,
     /// Solid volume fraction of the insertion sphere.
     pub insertion_packing: f64,
     /// Formation force / class-averaged weight (thesis: 10).
     pub force_factor: f64,
-    /// Time step [s]; `None`: [`crate::agglomerate::formation::formation_time_step`].
+    /// Time step \[s\]; `None`: [`crate::agglomerate::formation::formation_time_step`].
     pub time_step: Option<f64>,
+    /// When each stage counts as at rest.
     pub rest: RestCriterion,
-    /// Cap on each stage's simulated time [s].
+    /// Cap on each stage's simulated time \[s\].
     pub max_stage_time: f64,
 }
 
