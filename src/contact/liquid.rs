@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! Pendular liquid bridge at constant volume (thesis 2.2, 3.3.2) and Nase viscous lubrication.
 
 use super::{
@@ -92,8 +90,11 @@ pub const EQUAL_RADII_TOLERANCE: f64 = 1e-9;
 ///   exact fold from the table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PendularBridge {
+    /// R of eq 60 for a pair in contact (the `contact_force_radius` convention).
     pub contact_force_radius: ContactForceRadius,
+    /// Static bridge force law (the `bridge_force` convention).
     pub force: BridgeForce,
+    /// Rupture distance law (the `bridge_rupture` convention).
     pub rupture: BridgeRupture,
 }
 
@@ -117,12 +118,12 @@ impl SubModel for PendularBridge {
 }
 
 impl PendularBridge {
-    /// Capillary radius of eq 45 (wall: 2R_i) [m].
+    /// Capillary radius of eq 45 (wall: 2R_i) \[m\].
     pub fn capillary_radius(k: &Kinematics) -> f64 {
         cf::capillary_radius(k.radius_i, k.radius_j)
     }
 
-    /// Willett rupture distance of a bridge of `volume` between these bodies (eqs 52/53) [m].
+    /// Willett rupture distance of a bridge of `volume` between these bodies (eqs 52/53) \[m\].
     pub fn willett_rupture_distance(
         r_i: f64,
         r_j: Option<f64>,
@@ -143,7 +144,7 @@ impl PendularBridge {
         }
     }
 
-    /// This model's rupture distance of a bridge of `volume` between these bodies [m].
+    /// This model's rupture distance of a bridge of `volume` between these bodies \[m\].
     pub fn rupture_distance(
         &self,
         r_i: f64,
@@ -164,7 +165,7 @@ impl PendularBridge {
         }
     }
 
-    /// Attractive static force [N] of a bridge of `volume` at `gap` (≤ 0: in contact).
+    /// Attractive static force \[N\] of a bridge of `volume` at `gap` (≤ 0: in contact).
     pub fn static_force(
         &self,
         k: &Kinematics,
@@ -343,6 +344,8 @@ impl ViscousModel for NoViscous {
 /// squeezed out at contact, as in codes that switch it off with the Hertz force on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct NaseViscous {
+    /// Whether the force acts while the solids overlap, with H = H_min (the
+    /// `viscous_in_overlap` convention).
     pub in_overlap: bool,
 }
 
@@ -362,7 +365,7 @@ impl SubModel for NaseViscous {
 }
 
 impl NaseViscous {
-    /// Lubrication gap H = max(gap, H_min) [m].
+    /// Lubrication gap H = max(gap, H_min) \[m\].
     pub fn clamped_gap(k: &Kinematics, liquid: &Liquid) -> f64 {
         k.gap().max(liquid.min_separation_ratio * k.reduced_radius)
     }
