@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! `capdem crosscheck lammps two-body|impact`: the same scenes in capdem and in LAMMPS
 //! (issue 15; LAMMPS loaded at run time, see `scripts/ensure-lammps.sh`).
 
@@ -8,24 +6,30 @@ use crate::reference::two_body;
 use clap::{Args as ClapArgs, Subcommand};
 use std::path::PathBuf;
 
+/// Arguments of `capdem crosscheck`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
+    /// The independent code to compare against.
     #[command(subcommand)]
     pub reference: Reference,
 }
 
+/// The independent codes capdem is cross-checked against.
 #[derive(Debug, Subcommand)]
 pub enum Reference {
     /// LAMMPS's GRANULAR package (pair_style granular, fix wall/gran granular).
     Lammps(LammpsArgs),
 }
 
+/// Arguments of `capdem crosscheck lammps`.
 #[derive(Debug, ClapArgs)]
 pub struct LammpsArgs {
+    /// Which cross-check to run.
     #[command(subcommand)]
     pub check: LammpsCheck,
 }
 
+/// The LAMMPS cross-checks.
 #[derive(Debug, Subcommand)]
 pub enum LammpsCheck {
     /// Two particles and particle–wall: restitution, JKR loop, pull-off, sticking, Mindlin,
@@ -42,6 +46,9 @@ pub enum LammpsCheck {
     Impact(ImpactArgs),
 }
 
+/// Arguments of `capdem crosscheck lammps impact`.
+// The doc comments below are also the --help text, where "[s]" is a unit, not a link.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Debug, ClapArgs)]
 pub struct ImpactArgs {
     /// Dry agglomerate file (`capdem form`).
@@ -65,6 +72,9 @@ pub struct ImpactArgs {
     pub conventions: ConventionsPreset,
 }
 
+/// Runs `capdem crosscheck`: prints (and with `--output` writes) the two-body table, an error
+/// if a row is outside its tolerance; or runs one impact in both codes
+/// ([`crate::reference::impact::cross_check_impact`]).
 pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let Reference::Lammps(l) = args.reference;
     match l.check {

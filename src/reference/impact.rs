@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! `capdem crosscheck lammps impact AGG --velocity V --output DIR`: one dry impact in both
 //! codes from the same initial state, with the same step and end time, both final states
 //! analysed by capdem's own analysis ([`crate::analysis::analyse`]).
@@ -40,18 +38,21 @@ use std::time::Instant;
 /// One code's result.
 #[derive(Debug, Clone, Serialize)]
 pub struct CodeRun {
+    /// The code and its version (`capdem 0.1.0`, `LAMMPS … (PyPI wheel, GRANULAR)`).
     pub code: String,
+    /// capdem's analysis of this code's final state.
     pub summary: Summary,
-    /// Wall time of the run on one thread [s]: LAMMPS's `run` command; capdem's run loop,
+    /// Wall time of the run on one thread \[s\]: LAMMPS's `run` command; capdem's run loop,
     /// which includes its analysis every 0.5 µs (the stopping rule's samples).
     pub wall_time_s: f64,
-    /// CPU time of the process over the same run [s] (user + system, /proc/self/stat; on a
+    /// CPU time of the process over the same run \[s\] (user + system, /proc/self/stat; on a
     /// shared machine the fair comparison of the two codes). None where /proc is missing.
     pub cpu_time_s: Option<f64>,
+    /// Time steps run (the same in both codes).
     pub steps: u64,
 }
 
-/// User + system CPU time of this process [s], from /proc/self/stat (fields 14 and 15, in
+/// User + system CPU time of this process \[s\], from /proc/self/stat (fields 14 and 15, in
 /// clock ticks of 1/100 s: Linux's USER_HZ, fixed for user space).
 pub fn process_cpu_time() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
@@ -70,25 +71,35 @@ fn cpu_since(start: Option<f64>) -> Option<f64> {
 /// Both codes' results side by side (`comparison.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
+    /// Path of the agglomerate file.
     pub agglomerate: String,
+    /// Impact speed \[m/s\].
     pub velocity_m_per_s: f64,
+    /// Time step of both runs \[s\].
     pub time_step_s: f64,
+    /// Simulated time of both runs \[s\].
     pub end_time_s: f64,
     /// "capdem's stopping rule" or "--end-time".
     pub end_time_from: String,
+    /// Number of particles.
     pub particles: usize,
+    /// Radius classes (LAMMPS atom types) of the per-type damping calibration.
     pub radius_classes: usize,
     /// `--conventions`: the agglomerate's own (`as_stated`) or `lammps_matched`.
     pub capdem_conventions_preset: ConventionsPreset,
     /// The conventions capdem's law ran with (see mapping.rs for LAMMPS's).
     pub capdem_conventions: Conventions,
+    /// LAMMPS's version as YYYYMMDD ([`super::lammps::Lammps::version`]).
     pub lammps_version: i32,
+    /// Bonds of the agglomerate at the start (capdem's).
     pub initial_bonds: usize,
     /// capdem initial bonds with δ < 0 (not formed in LAMMPS's first step).
     pub initial_bonds_in_tension: usize,
     /// Of those, the ones beyond LAMMPS's JKR break separation (LAMMPS cannot hold them).
     pub initial_bonds_beyond_lammps_break: usize,
+    /// capdem's run.
     pub capdem: CodeRun,
+    /// LAMMPS's run.
     pub lammps: CodeRun,
 }
 
