@@ -94,7 +94,7 @@ pub struct CandidateRun {
     pub case: usize,
     /// Time step \[s\].
     pub dt: f64,
-    /// How the run ended ([`super::two_body::Outcome::label`]).
+    /// How the run ended ([`crate::dt_study::two_body::Outcome::label`]).
     pub outcome: String,
     /// The largest relative error against the case's reference run.
     pub error: f64,

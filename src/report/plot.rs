@@ -7,7 +7,9 @@ use plotters::prelude::*;
 /// positive are left out (a log axis cannot show them).
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Legend entry.
     pub name: String,
+    /// The (x, y) points, in drawing order.
     pub points: Vec<(f64, f64)>,
     /// Dashed reference lines are drawn without markers.
     pub dashed: bool,

@@ -12,18 +12,26 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+/// Why [`write_figures`] wrote nothing or stopped.
 #[derive(Debug, Error)]
 pub enum FigureError {
+    /// The sweep has no collected runs.
     #[error("no runs to plot")]
     NoRuns,
+    /// A file or directory could not be written.
     #[error("{path}: {source}")]
     Io {
+        /// The file or directory.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
+    /// plotters failed to draw a figure.
     #[error("{figure}: plotting failed: {message}")]
     Plot {
+        /// The figure's file name.
         figure: &'static str,
+        /// plotters's error, as text.
         message: String,
     },
 }
@@ -31,7 +39,9 @@ pub enum FigureError {
 /// What [`write_figures`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FigureReport {
+    /// Every file written, in writing order.
     pub files: Vec<PathBuf>,
+    /// The regime borders, as written to `regime_borders.csv` and `.md`.
     pub borders: Vec<Border>,
 }
 
@@ -57,6 +67,9 @@ pub fn stats_csv(runs: &[CollectedRun], quantities: &[Quantity], command: &str) 
 
 // ---------------------------------------------------------------- borders
 
+/// `regime_borders.csv`: one line per (liquid content, fragmentation level) border, velocity
+/// and Δ (eq 67) on the mean curve and per seed, and the thesis's border from Table 4:1;
+/// `command` is named in the header.
 pub fn borders_csv(borders: &[Border], command: &str) -> String {
     let mut out = format!(
         "# made by: {command}\n# border = total fragmentation level [%]; mean = interpolated on the \
@@ -95,6 +108,8 @@ pub fn borders_csv(borders: &[Border], command: &str) -> String {
     out
 }
 
+/// `regime_borders.md`: the borders of [`borders_csv`] as Markdown, with how they are
+/// interpolated (thesis 4.5, Fig 4:7).
 pub fn borders_md(borders: &[Border], command: &str) -> String {
     let mut out = format!(
         "# Regime borders (thesis 4.5, Fig 4:7)\n\nMade by: `{command}`\n\n\

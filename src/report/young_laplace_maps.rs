@@ -1,4 +1,3 @@
-#![allow(missing_docs)]
 //! Accuracy maps of the closed forms against the exact bridge, the thesis's own conditions,
 //! and the work-precision report: `capdem bridge maps --output paper/young_laplace`.
 //!
@@ -35,7 +34,9 @@ const R_SMALL: f64 = 20e-6;
 /// A map geometry: sphere–sphere with size ratio R_large/R_small, or sphere–plate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Geometry {
+    /// Two spheres, with this size ratio R_large/R_small.
     Spheres(f64),
+    /// A sphere and a flat plate.
     Plate,
 }
 

@@ -1,4 +1,3 @@
-#![allow(missing_docs)]
 //! Figs 4:5–4:7 and the regime borders of a collected sweep (thesis 4.3–4.5).
 //!
 //! A *condition* is one (liquid content, impact velocity). Its marker is the mean over the
@@ -47,11 +46,15 @@ pub fn mean_and_spread(values: &[f64]) -> (f64, f64) {
 /// One quantity over the seeds of a condition.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeedStats {
+    /// Mean over the seeds.
     pub mean: f64,
     /// Sample standard deviation (0 for one seed).
     pub sd: f64,
+    /// Smallest value.
     pub min: f64,
+    /// Largest value.
     pub max: f64,
+    /// Number of values (seeds).
     pub n: usize,
 }
 
@@ -81,6 +84,7 @@ pub struct Quantity {
     pub key: &'static str,
     /// Axis label.
     pub label: &'static str,
+    /// Reads the quantity from a run's summary (`None`: not defined for that run).
     pub value: fn(&Summary) -> Option<f64>,
 }
 
@@ -171,8 +175,11 @@ pub fn liquid_label(liquid_content: f64) -> String {
 /// The runs of one (liquid content, velocity).
 #[derive(Debug, Clone)]
 pub struct Condition<'a> {
+    /// Liquid volume per particle volume (0: dry).
     pub liquid_content: f64,
+    /// Impact velocity \[m/s\].
     pub velocity: f64,
+    /// The runs of this condition, one per seed.
     pub runs: Vec<&'a CollectedRun>,
 }
 
@@ -234,9 +241,19 @@ pub enum Crossing {
     At(f64),
     /// Already at or above the level at the first sample (`percent` at `x`): the border lies
     /// below the sampled range.
-    BelowRange { percent: f64, x: f64 },
+    BelowRange {
+        /// Total fragmentation at the first sample \[%\].
+        percent: f64,
+        /// x of the first sample.
+        x: f64,
+    },
     /// Never reached: the highest value is `max_percent` at `x`.
-    NotReached { max_percent: f64, x: f64 },
+    NotReached {
+        /// The highest total fragmentation \[%\].
+        max_percent: f64,
+        /// x of its last sample.
+        x: f64,
+    },
     /// x does not increase (e.g. Δ falling with velocity), so there is no interpolation.
     Unordered,
     /// No samples.
@@ -269,6 +286,7 @@ impl Crossing {
         }
     }
 
+    /// The border's x, if it was reached within the sampled range.
     pub fn value(self) -> Option<f64> {
         match self {
             Crossing::At(x) => Some(x),
@@ -305,7 +323,9 @@ impl Crossing {
 /// The x of a border: impact velocity or Δ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Axis {
+    /// Impact velocity \[m/s\].
     Velocity,
+    /// Δ, eq 67 (dimensionless).
     Delta,
 }
 
@@ -389,14 +409,17 @@ impl PerSeed {
 /// One border of one liquid content.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Border {
+    /// Liquid volume per particle volume (0: dry).
     pub liquid_content: f64,
     /// Total fragmentation level [%].
     pub level: f64,
     /// Impact velocity at the border, mean curve [m/s].
     pub velocity: Crossing,
+    /// Impact velocity at the border, from each seed's own curve.
     pub velocity_per_seed: PerSeed,
     /// Δ at the border, mean curve over mean Δ.
     pub delta: Crossing,
+    /// Δ at the border, from each seed's own curve.
     pub delta_per_seed: PerSeed,
     /// The thesis's velocity at the border from the printed Table 4:1; `None` for a liquid
     /// content the thesis did not simulate.
