@@ -295,7 +295,7 @@ pub(super) fn viscous(rows: &mut Vec<CheckRow>) {
 }
 
 /// Stiff case: largest stable dt of a wet 11 µm pair at 0.1 Pa·s, against 2m*/c with
-/// c = 6πμR*²/H_min. Returns (measured, expected) [s].
+/// c = 6πμR*²/H_min. Returns (measured, expected) \[s\].
 pub fn stiff_case() -> (f64, f64) {
     let r = 11e-6;
     let liquid = crate::material::Liquid::table_3_1();

@@ -3,10 +3,10 @@
 //! `verification/contacts.rs` tests assert on. Every row carries its tolerance and the basis
 //! of that tolerance.
 //!
-//! One file per family of checks: [`restitution`] (collisions, contact duration, energy),
-//! [`normal`] (Hertz and JKR force curves, sticking), [`tangential`] (objectivity, Coulomb
-//! and rolling limits), [`liquid`] (liquid bridges, lubrication, the stiff step) and
-//! [`input`] (bad-input fixtures). The two-body scenes they run are
+//! One file per family of checks: `restitution.rs` (collisions, contact duration, energy),
+//! `normal.rs` (Hertz and JKR force curves, sticking), `tangential.rs` (objectivity, Coulomb
+//! and rolling limits), `liquid.rs` (liquid bridges, lubrication, the stiff step) and
+//! `input.rs` (bad-input fixtures). The two-body scenes they run are
 //! [`crate::engine::scenes`]'s.
 
 mod input;
@@ -43,18 +43,26 @@ pub enum Relation {
 /// One row of the verification table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckRow {
+    /// The law or part of it checked (`hertz`, `jkr`, `bridge`, `viscous`, `input`, …).
     pub law: String,
+    /// What is checked, with its parameters (e.g. `restitution pp e=0.5 v=1 m/s, dt=t_c/50`).
     pub check: String,
+    /// The value the simulation gave, in `unit` (NaN: the check could not be measured).
     pub measured: f64,
+    /// The value theory gives, in `unit`.
     pub expected: f64,
     /// Absolute tolerance, in the unit of `measured`.
     pub tolerance: f64,
+    /// How `measured` must compare with `expected`.
     pub relation: Relation,
+    /// Unit of `measured`, `expected` and `tolerance` (empty: dimensionless).
     pub unit: &'static str,
+    /// Why the tolerance is what it is (e.g. the step's truncation error, round-off).
     pub basis: String,
 }
 
 impl CheckRow {
+    /// Whether `measured` is finite and within `tolerance` of `expected` under `relation`.
     pub fn passed(&self) -> bool {
         let d = self.measured - self.expected;
         self.measured.is_finite()
