@@ -1,5 +1,3 @@
-#![allow(missing_docs)]
-#![allow(rustdoc::broken_intra_doc_links)]
 //! Pendular liquid bridge at constant volume (thesis 2.2, 3.3.2) and Nase viscous lubrication.
 
 use super::{
@@ -91,8 +89,11 @@ pub use crate::capillary::closed_form::EQUAL_RADII_TOLERANCE;
 ///   exact fold from the table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PendularBridge {
+    /// R of eq 60 for a pair in contact (the `contact_force_radius` convention).
     pub contact_force_radius: ContactForceRadius,
+    /// Static bridge force law (the `bridge_force` convention).
     pub force: BridgeForce,
+    /// Rupture distance law (the `bridge_rupture` convention).
     pub rupture: BridgeRupture,
 }
 
@@ -116,12 +117,12 @@ impl SubModel for PendularBridge {
 }
 
 impl PendularBridge {
-    /// Capillary radius of eq 45 (wall: 2R_i) [m].
+    /// Capillary radius of eq 45 (wall: 2R_i) \[m\].
     pub fn capillary_radius(k: &Kinematics) -> f64 {
         cf::capillary_radius(k.radius_i, k.radius_j)
     }
 
-    /// Willett rupture distance of a bridge of `volume` between these bodies (eqs 52/53) [m].
+    /// Willett rupture distance of a bridge of `volume` between these bodies (eqs 52/53) \[m\].
     pub fn willett_rupture_distance(
         r_i: f64,
         r_j: Option<f64>,
@@ -131,7 +132,7 @@ impl PendularBridge {
         cf::willett_rupture(r_i, r_j, volume, contact_angle)
     }
 
-    /// This model's rupture distance of a bridge of `volume` between these bodies [m].
+    /// This model's rupture distance of a bridge of `volume` between these bodies \[m\].
     pub fn rupture_distance(
         &self,
         r_i: f64,
@@ -152,7 +153,7 @@ impl PendularBridge {
         }
     }
 
-    /// Attractive static force [N] of a bridge of `volume` at `gap` (≤ 0: in contact).
+    /// Attractive static force \[N\] of a bridge of `volume` at `gap` (≤ 0: in contact).
     pub fn static_force(
         &self,
         k: &Kinematics,
@@ -331,6 +332,8 @@ impl ViscousModel for NoViscous {
 /// squeezed out at contact, as in codes that switch it off with the Hertz force on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct NaseViscous {
+    /// Whether the force acts while the solids overlap, with H = H_min (the
+    /// `viscous_in_overlap` convention).
     pub in_overlap: bool,
 }
 
@@ -358,7 +361,7 @@ impl NaseViscous {
         8.0 / 15.0 * r_over_h.ln() + 0.9588
     }
 
-    /// Lubrication gap H = max(gap, H_min) [m].
+    /// Lubrication gap H = max(gap, H_min) \[m\].
     pub fn clamped_gap(k: &Kinematics, liquid: &Liquid) -> f64 {
         k.gap().max(liquid.min_separation_ratio * k.reduced_radius)
     }
