@@ -4,7 +4,7 @@
 //! Needs the reference installed by `scripts/ensure-lammps.sh` (`make test` runs it first). A
 //! missing or broken library FAILS these tests: the cross-check is not optional.
 
-use capdem::cli::crosscheck::ImpactArgs;
+use capdem::reference::impact::ImpactRequest;
 use capdem::contact::{Conventions, ConventionsPreset};
 use capdem::reference::two_body::{self, Convention};
 use std::path::PathBuf;
@@ -162,7 +162,7 @@ fn impact_start(tag: &str, conventions: ConventionsPreset) -> (PathBuf, serde_js
         std::env::temp_dir().join(format!("capdem-lammps-impact-{tag}-{}", std::process::id()));
     let agg = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("paper/sweep/end_to_end_seed1/agglomerates/dry_seed1.agg");
-    capdem::reference::impact::run_cli(ImpactArgs {
+    capdem::reference::impact::cross_check_impact(ImpactRequest {
         agglomerate: agg,
         velocity: 2.0,
         output: dir.clone(),
