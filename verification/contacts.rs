@@ -42,17 +42,27 @@ fn restitution_pp_and_pw_at_four_e_and_three_speeds() {
 
 #[test]
 fn restitution_error_shrinks_with_dt() {
-    let err = |n: &str| {
-        table()
-            .iter()
-            .find(|r| {
-                r.check.contains("restitution pp") && r.check.ends_with(&format!("dt=t_c/{n}"))
-            })
-            .map(|r| (r.measured - r.expected).abs())
-            .unwrap()
-    };
-    // First order, not monotone step to step (onset phase): compare over a factor 8 in dt.
-    assert!(err("800") < err("100") && err("200") < err("25"));
+    // The dt-convergence series only (e = 0.5, v = 1 m/s, dt = t_c/n), each row found by its
+    // full name: the e/v grid's rows at dt = t_c/200 (e = 0.25 first) also end in
+    // "dt=t_c/200" and are not part of the series.
+    for kind in ["pp", "pw"] {
+        let err = |n: u32| {
+            let name = format!("restitution {kind} e=0.5 v=1 m/s, dt convergence dt=t_c/{n}");
+            let rows: Vec<&Row> = table()
+                .iter()
+                .filter(|r| r.law == "hertz" && r.check == name)
+                .collect();
+            assert_eq!(rows.len(), 1, "{name}: {} rows", rows.len());
+            (rows[0].measured - rows[0].expected).abs()
+        };
+        let e: Vec<f64> = [25, 50, 100, 200, 400, 800].map(err).to_vec();
+        // First order, not monotone step to step (onset phase): compare over a factor 8 in dt.
+        assert!(e[5] < e[2] && e[3] < e[0], "{kind}: errors {e:?}");
+        // Over the factor 32 from t_c/25 to t_c/800: the restitution rows' basis measures the
+        // error at 0.1–0.8 e dt/t_c, which allows a ratio no smaller than
+        // (0.1/25)/(0.8/800) = 4; a dt-independent error (a bias in the damping) gives ~1.
+        assert!(e[5] <= e[0] / 4.0, "{kind}: errors {e:?}");
+    }
 }
 
 #[test]
