@@ -70,16 +70,157 @@ fn row<'a>(t: &'a Table, key: &str) -> &'a capdem::golden::report::Row {
         .unwrap_or_else(|| panic!("row {key}"))
 }
 
+/// The thesis item a text cites first: "Table 3:1", "Appendix A.2" or "section 3.3.1.1".
+fn cited_item(text: &str) -> Option<String> {
+    let mut found: Vec<(usize, String)> = Vec::new();
+    let run = |rest: &str, allowed: &dyn Fn(char) -> bool| -> String {
+        rest.chars().take_while(|&c| allowed(c)).collect::<String>()
+    };
+    for (i, _) in text.match_indices("Table ") {
+        let n = run(&text[i + 6..], &|c| c.is_ascii_digit() || c == ':');
+        let parts: Vec<&str> = n.split(':').collect();
+        if parts.len() == 2 && parts.iter().all(|p| !p.is_empty()) {
+            found.push((i, format!("Table {n}")));
+        }
+    }
+    for (i, _) in text.match_indices("Appendix A.") {
+        let n = run(&text[i + 11..], &|c| c.is_ascii_digit());
+        if !n.is_empty() {
+            found.push((i, format!("Appendix A.{n}")));
+        }
+    }
+    for (i, _) in text.match_indices("section ") {
+        let n = run(&text[i + 8..], &|c| c.is_ascii_digit() || c == '.');
+        let n = n.trim_end_matches('.');
+        if n.contains('.') {
+            found.push((i, format!("section {n}")));
+        }
+    }
+    found
+        .into_iter()
+        .min_by_key(|(i, _)| *i)
+        .map(|(_, item)| item)
+}
+
+/// Every "line N" and "lines A-B" of a text, as (A, B), in the order they are written.
+fn line_ranges(text: &str) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for word in ["line ", "lines "] {
+        for (i, _) in text.match_indices(word) {
+            if text[..i]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphabetic())
+            {
+                continue;
+            }
+            let rest = &text[i + word.len()..];
+            let a: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+            let Ok(first) = a.parse::<usize>() else {
+                continue;
+            };
+            let last = rest[a.len()..]
+                .strip_prefix('-')
+                .map(|r| {
+                    r.chars()
+                        .take_while(|c| c.is_ascii_digit())
+                        .collect::<String>()
+                })
+                .and_then(|b| b.parse::<usize>().ok())
+                .unwrap_or(first);
+            out.push((i, first, last));
+        }
+    }
+    out.sort();
+    out.into_iter().map(|(_, a, b)| (a, b)).collect()
+}
+
+/// Every equation number cited as "eq N", "eqs N, M", "eqs N/M" or "eqs N-M".
+fn cited_equations(text: &str) -> Vec<usize> {
+    let mut out = Vec::new();
+    for word in ["eq ", "eqs "] {
+        for (i, _) in text.match_indices(word) {
+            if text[..i]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphabetic())
+            {
+                continue;
+            }
+            let mut rest = &text[i + word.len()..];
+            loop {
+                let n: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+                let Ok(a) = n.parse::<usize>() else { break };
+                rest = &rest[n.len()..];
+                let mut last = a;
+                if let Some(r) = rest.strip_prefix('-') {
+                    let m: String = r.chars().take_while(|c| c.is_ascii_digit()).collect();
+                    if let Ok(b) = m.parse::<usize>() {
+                        last = b;
+                        rest = &r[m.len()..];
+                    }
+                }
+                out.extend(a..=last);
+                match [", ", "/"].iter().find_map(|sep| rest.strip_prefix(sep)) {
+                    Some(r) if r.starts_with(|c: char| c.is_ascii_digit()) => rest = r,
+                    _ => break,
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The comment block a golden file opens with, and its `title` and `source` lines: where it
+/// says what it holds and where the thesis prints it.
+fn header(text: &str) -> String {
+    let comments = text.lines().take_while(|l| l.starts_with('#'));
+    let fields = text
+        .lines()
+        .filter(|l| l.starts_with("title = ") || l.starts_with("source = "));
+    comments.chain(fields).collect::<Vec<_>>().join("\n")
+}
+
+/// The thesis item a golden file's name promises: table_3_1_* is Table 3:1, appendix_a2_* is
+/// Appendix A.2, the others (tabor, timestep) a section.
+fn item_of_file_name(name: &str) -> Option<String> {
+    let parts: Vec<&str> = name.split(['_', '.']).collect();
+    match parts.as_slice() {
+        ["table", a, b, ..] => Some(format!("Table {a}:{b}")),
+        ["appendix", a, ..] => Some(format!("Appendix A.{}", a.trim_start_matches('a'))),
+        _ => None,
+    }
+}
+
 #[test]
 fn every_golden_file_loads_and_cites_the_thesis() {
+    // Each file names, in its opening comment, the thesis table, appendix or section its
+    // numbers come from (the one its file name says) and the thesis.txt lines that print
+    // them; a TOML's `source` repeats that citation.
     for (name, text) in FILES {
-        assert!(text.contains("thesis"), "{name} names no source");
+        let head = header(text);
+        let item = cited_item(&head).unwrap_or_else(|| panic!("{name} cites no thesis item"));
+        match item_of_file_name(name) {
+            Some(expected) => assert_eq!(item, expected, "{name}"),
+            None => assert!(item.starts_with("section "), "{name}: {item}"),
+        }
+        let ranges = line_ranges(&head);
+        assert!(
+            head.contains("thesis.txt lines") && !ranges.is_empty(),
+            "{name} gives no thesis.txt lines"
+        );
+        for (a, b) in &ranges {
+            assert!(0 < *a && a <= b, "{name}: lines {a}-{b}");
+        }
         if name.ends_with(".toml") && name != "table_3_3_size_distribution.toml" {
             let f = data::load(name);
-            assert!(
-                !f.values.is_empty() && f.source.contains("thesis"),
+            assert!(!f.values.is_empty(), "{name}");
+            assert_eq!(
+                cited_item(&f.source).as_deref(),
+                Some(item.as_str()),
                 "{name}"
             );
+            assert_eq!(line_ranges(&f.source).first(), ranges.first(), "{name}");
             for v in &f.values {
                 v.number(); // every printed value parses
             }
@@ -88,6 +229,216 @@ fn every_golden_file_loads_and_cites_the_thesis() {
     assert_eq!(data::size_table().classes.len(), 5);
     assert_eq!(data::csv_table("table_4_1_fragmented.csv").rows.len(), 7);
     assert_eq!(data::csv_table("table_4_2_fragments.csv").rows.len(), 7);
+}
+
+/// The thesis text (`../shared/seed/thesis.txt`, README; `CAPDEM_THESIS` overrides), if present.
+fn thesis_text() -> Option<String> {
+    let path = std::env::var_os("CAPDEM_THESIS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/seed/thesis.txt")
+        });
+    std::fs::read_to_string(path).ok()
+}
+
+/// Whether `line` holds `number` as a whole number (not inside a longer one: "65" is not in
+/// "1.65", "650" or "65.0").
+fn has_number(line: &str, number: &str) -> bool {
+    let b = line.as_bytes();
+    line.match_indices(number).any(|(i, _)| {
+        let before = i.checked_sub(1).map(|k| b[k]);
+        let after = b.get(i + number.len()).copied();
+        let after_next = b.get(i + number.len() + 1).copied();
+        !before.is_some_and(|c| c.is_ascii_digit() || c == b'.')
+            && !after.is_some_and(|c| c.is_ascii_digit())
+            && !(after == Some(b'.') && after_next.is_some_and(|c| c.is_ascii_digit()))
+    })
+}
+
+/// Every printed value of a golden file, as printed.
+fn printed_values(name: &str) -> Vec<String> {
+    if name == "table_3_3_size_distribution.toml" {
+        let t = data::size_table();
+        let mut v: Vec<String> = t
+            .classes
+            .iter()
+            .flat_map(|c| {
+                [
+                    &c.cumulative_percent,
+                    &c.range_percent,
+                    &c.particles,
+                    &c.particles_unshifted,
+                ]
+            })
+            .chain(t.atd_ranges.iter().flat_map(|a| {
+                [
+                    &a.cumulative_percent,
+                    &a.mass_percent,
+                    &a.relative_mass_percent,
+                ]
+            }))
+            .cloned()
+            .collect();
+        v.push(t.share_above.printed_percent.clone());
+        v
+    } else if name.ends_with(".csv") {
+        data::csv_table(name)
+            .rows
+            .iter()
+            .flat_map(|r| r.values().cloned())
+            .filter(|c| !c.is_empty() && c != "-" && c != "*")
+            .collect()
+    } else {
+        data::load(name)
+            .values
+            .iter()
+            .map(|v| v.as_printed.clone().unwrap_or_else(|| v.printed.clone()))
+            .collect()
+    }
+}
+
+#[test]
+fn golden_citations_point_at_their_table_in_the_thesis_text() {
+    let Some(thesis) = thesis_text() else {
+        eprintln!("thesis text not found (../shared/seed/thesis.txt or CAPDEM_THESIS): skipped");
+        return;
+    };
+    let lines: Vec<&str> = thesis.lines().collect();
+    // Basis of the window: the files' line numbers are off by up to 10 lines against this
+    // copy of the text (the Tabor numbers 60/65 sit on line 1936, cited as 1916–1926; Table
+    // 3:1's last rows on 1776–1778, cited to 1775); 12 lines stay inside the cited table.
+    const WINDOW: usize = 12;
+    let near = |ranges: &[(usize, usize)], hit: &dyn Fn(&str) -> bool| {
+        ranges.iter().any(|&(a, b)| {
+            let lo = a.saturating_sub(WINDOW).max(1);
+            let hi = (b + WINDOW).min(lines.len());
+            (lo..=hi).any(|k| hit(lines[k - 1]))
+        })
+    };
+    for (name, text) in FILES {
+        let head = header(text);
+        let ranges = line_ranges(text);
+        for &(a, b) in &ranges {
+            assert!(
+                b <= lines.len(),
+                "{name}: lines {a}-{b} beyond the thesis's {}",
+                lines.len()
+            );
+        }
+        // The table or appendix caption, or the numbered section heading, at the first cited
+        // range. The text prints no number for some headings (3.3.2.3, "Simulation time
+        // step"): a section whose number it never prints is held by its equations below.
+        let item = cited_item(&head).unwrap();
+        let first = &ranges[..1];
+        match item.strip_prefix("section ") {
+            None => assert!(
+                near(first, &|l: &str| l.contains(item.as_str())),
+                "{name}: {item} not printed near lines {first:?}"
+            ),
+            Some(number) => {
+                let heading = |l: &str| {
+                    l.trim_start()
+                        .strip_prefix(number)
+                        .is_some_and(|r| r.starts_with(' '))
+                };
+                if lines.iter().any(|l| heading(l)) {
+                    assert!(
+                        near(first, &heading),
+                        "{name}: {item} heading not near {first:?}"
+                    );
+                } else {
+                    assert!(
+                        !cited_equations(&head).is_empty(),
+                        "{name}: {item} unchecked"
+                    );
+                }
+            }
+        }
+        // Every equation the header cites is labelled "(N)" near the cited lines.
+        for n in cited_equations(&head) {
+            let label = format!("({n})");
+            assert!(
+                near(&ranges, &|l: &str| l.contains(label.as_str())),
+                "{name}: eq {n} not near its cited lines"
+            );
+        }
+        // Every printed value is printed there.
+        for v in printed_values(name) {
+            assert!(
+                near(&ranges, &|l: &str| has_number(l, &v)),
+                "{name}: {v} not printed near lines {ranges:?}"
+            );
+        }
+    }
+}
+
+/// The engine's materials are the thesis's Table 3:1 as golden/ holds it: each printed value
+/// (times its `si` factor) equals every field of `Materials::table_3_1()` it feeds, and those
+/// are what a simulation gets by default; every value of the golden file is either such an
+/// input or named as none. A change on either side fails here.
+#[test]
+fn engine_materials_are_table_3_1_as_golden_prints_it() {
+    use capdem::contact::LawKind;
+    use capdem::engine::SimConfig;
+    use capdem::material::Materials;
+    let golden = data::load("table_3_1_materials.toml");
+    let m = Materials::table_3_1();
+    assert_eq!(SimConfig::new(LawKind::DryJkr, 1e-10).materials, m);
+    assert_eq!(Materials::default(), m);
+    assert_eq!(m.particles.len(), 1);
+    let (p, w, pp, pw, l) = (
+        m.particles[0],
+        m.wall,
+        m.particle_particle,
+        m.particle_wall,
+        m.liquid,
+    );
+    let inputs: [(&str, &[f64]); 15] = [
+        ("particle_youngs_modulus", &[p.young_modulus]),
+        ("wall_youngs_modulus", &[w.young_modulus]),
+        ("particle_poisson_ratio", &[p.poisson_ratio]),
+        ("wall_poisson_ratio", &[w.poisson_ratio]),
+        ("particle_density", &[p.density]),
+        ("restitution_particle_particle", &[pp.restitution]),
+        ("restitution_particle_wall", &[pw.restitution]),
+        ("particle_interface_energy", &[p.surface_energy]),
+        ("wall_interface_energy", &[w.surface_energy]),
+        ("friction_particle_particle", &[pp.friction]),
+        ("friction_particle_wall", &[pw.friction]),
+        // Printed for particle–wall; the engine uses it for particle–particle too (its label).
+        (
+            "rolling_friction",
+            &[pp.rolling_friction, pw.rolling_friction],
+        ),
+        ("contact_angle", &[p.contact_angle, w.contact_angle]),
+        ("surface_tension", &[l.surface_tension]),
+        ("liquid_viscosity", &[l.viscosity]),
+    ];
+    // D0 enters only the Tabor number (golden/tabor.toml), not a contact law.
+    let not_inputs = ["equilibrium_separation"];
+    for v in &golden.values {
+        assert!(
+            inputs.iter().any(|(k, _)| *k == v.key) || not_inputs.contains(&v.key.as_str()),
+            "golden value {} is tied to no engine field",
+            v.key
+        );
+    }
+    for (key, fields) in inputs {
+        let e = golden.get(key);
+        let si = e.si.unwrap_or_else(|| panic!("{key} lacks `si`"));
+        let printed = e.number().value * si;
+        for &field in fields {
+            // Basis: the printed number times its unit factor is rounded twice (parse,
+            // product), the engine's literal once (5° through to_radians: one product):
+            // within 2 ulp.
+            assert!(
+                (field - printed).abs() <= 2.0 * f64::EPSILON * printed.abs(),
+                "{key}: engine {field}, golden {} {} = {printed}",
+                e.printed,
+                e.unit
+            );
+        }
+    }
 }
 
 #[test]
