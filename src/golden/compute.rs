@@ -253,19 +253,54 @@ mod tests {
 
     #[test]
     fn jkr_radius_is_the_zero_force_radius_of_jkr_theory() {
-        // Eq 12 at F = 0: a³ = (3R*/(4E*))·6πWR* = 9πWR*²/(2E*), eq 15's cube.
+        // JKR (1971): a contact of radius a carries the load P(a) = 4E*a³/(3R*) − √(8πWE*a³);
+        // a0 is the radius at which it carries none. Its zero is found here by bisection, with
+        // R*, E* and W evaluated by hand from the Table 3:1 values (not through `Pair`), and
+        // compared with eq 15 as capdem evaluates it (the cube root of 9πWR*²/(2E*)).
         let m = materials();
-        let pair = Pair::particles(20e-6, 30e-6);
-        let (r, e, w) = (
-            pair.reduced_radius(),
-            pair.effective_modulus(&m),
-            pair.interface_energy(&m),
-        );
-        let a3 = 3.0 * r / (4.0 * e) * (3.0 * PI * w * r + ((3.0 * PI * w * r).powi(2)).sqrt());
-        assert_relative_eq!(
-            jkr_equilibrium_radius(&pair, &m).powi(3),
-            a3,
-            max_relative = 1e-12
-        );
+        let particle = (1.0 - m.particle_poisson.powi(2)) / m.particle_modulus;
+        let wall = (1.0 - m.wall_poisson.powi(2)) / m.wall_modulus;
+        let cases = [
+            // 20 and 30 µm: R* = 20·30/(20 + 30) µm = 12 µm; two equal solids, E* = 1/(2·…).
+            (
+                Pair::particles(20e-6, 30e-6),
+                12e-6,
+                1.0 / (2.0 * particle),
+                m.particle_energy,
+            ),
+            // 11 µm on the wall: R* = 11 µm, E* of both solids (eq 10), W = √(W_p W_w) (eq 58).
+            (
+                Pair::wall(11e-6),
+                11e-6,
+                1.0 / (particle + wall),
+                (m.particle_energy * m.wall_energy).sqrt(),
+            ),
+        ];
+        for (pair, r, e, w) in cases {
+            let load =
+                |a: f64| 4.0 * e * a.powi(3) / (3.0 * r) - (8.0 * PI * w * e * a.powi(3)).sqrt();
+            // Tensile below a0, compressive above: bracket and bisect to adjacent floats.
+            let (mut lo, mut hi) = (1e-3 * r, r);
+            assert!(load(lo) < 0.0 && load(hi) > 0.0, "{pair:?}: bracket");
+            loop {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if load(mid) < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            // Basis: the bisection stops where the sign of P is round-off (P is a difference
+            // of two terms with a·P′ = 1.5 × either at a0, so a few ε in a), and eq 15 is one
+            // cube root of four products: 1e-12 leaves a wide margin.
+            assert_relative_eq!(
+                jkr_equilibrium_radius(&pair, &m),
+                0.5 * (lo + hi),
+                max_relative = 1e-12
+            );
+        }
     }
 }
