@@ -590,3 +590,362 @@ mod tests {
         }
     }
 }
+
+/// Tests against theory and published numbers: the thesis's printed rupture distances, the
+/// limits and symmetries of the bridge laws, the liquid bookkeeping of the life cycle and the
+/// Nase coefficients (the module above checks the conventions). Each tolerance states its basis.
+#[cfg(test)]
+mod theory_tests {
+    use super::*;
+    use crate::golden::data;
+    use approx::assert_relative_eq;
+
+    const GAMMA: f64 = 0.073;
+    const THETA: f64 = 5.0 * PI / 180.0;
+    const EPS: f64 = f64::EPSILON;
+
+    fn kinematics(r_i: f64, r_j: Option<f64>, overlap: f64, v: Vec3) -> Kinematics {
+        Kinematics {
+            normal: Vec3::z(),
+            overlap,
+            relative_velocity: v,
+            relative_angular_velocity: Vec3::zeros(),
+            reduced_radius: crate::material::reduced_radius(r_i, r_j),
+            reduced_mass: 1e-12,
+            radius_i: r_i,
+            radius_j: r_j,
+            dt: 0.0,
+        }
+    }
+
+    /// What one particle gives a bridge in the thesis: 16 % of its liquid α_s (4/3)πr³.
+    fn share(r: f64, liquid_content: f64) -> f64 {
+        0.16 * liquid_content * 4.0 / 3.0 * PI * r.powi(3)
+    }
+
+    /// The engine's Willett rupture (its equal-radii rule included) against the thesis's
+    /// Appendix A.3 (pairs) and A.2 (wall), "Rupture distance / Reff [%]", Reff the eq-45
+    /// radius (2r for the wall) and the smaller radius for the unequal pair. Basis: the
+    /// printed precision, half a unit in the last digit. Not compared: the 44–11 µm row at
+    /// 0.01 % (16.304 printed, 16.3065 by eq 52: the print used π = 3.14, see
+    /// paper/tables/appendix_a3_rupture_pair.md) and at 1 % (88 printed, 67.7: a typo for 68);
+    /// the wall at 1 % is printed truncated (9.26 for 9.269).
+    #[test]
+    fn willett_rupture_reproduces_the_thesis_appendices() {
+        let mut compared = 0;
+        for (file, plate) in [
+            ("appendix_a3_rupture_pair.toml", false),
+            ("appendix_a2_rupture_wall.toml", true),
+        ] {
+            for e in data::load(file).values {
+                let percent_liquid = e.liquid_content_percent.unwrap();
+                let alpha = percent_liquid / 100.0;
+                let radii: Vec<f64> = e
+                    .radii_um
+                    .clone()
+                    .unwrap()
+                    .iter()
+                    .map(|r| r * 1e-6)
+                    .collect();
+                let (r_i, r_j) = (radii[0], radii.get(1).copied());
+                assert_eq!(r_j.is_none(), plate, "{}", e.key);
+                let volume = share(r_i, alpha) + r_j.map_or(0.0, |r| share(r, alpha));
+                let s = PendularBridge::willett_rupture_distance(r_i, r_j, volume, THETA);
+                let scale = match r_j {
+                    None => 2.0 * r_i,
+                    Some(r_j) if r_j == r_i => r_i,
+                    Some(r_j) => r_i.min(r_j),
+                };
+                let percent = 100.0 * s / scale;
+                let printed = e.number();
+                let unequal = r_j.is_some_and(|r| r != r_i);
+                if unequal && percent_liquid != 0.1 {
+                    continue;
+                }
+                if plate && percent_liquid == 1.0 {
+                    assert!(printed.agrees_truncated(percent), "{}: {percent}", e.key);
+                } else {
+                    assert!(printed.agrees_rounded(percent), "{}: {percent}", e.key);
+                }
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 13, "rows compared");
+    }
+
+    /// The equal-radii switch (eq 53 below [`EQUAL_RADII_TOLERANCE`], eq 52 above) is
+    /// continuous, and the rupture distance is symmetric in the two radii (bit for bit).
+    #[test]
+    fn willett_equal_radii_switch_is_continuous_and_symmetric() {
+        let r = 11e-6;
+        let v = share(r, 1e-3) * 2.0;
+        let exact_equal = PendularBridge::willett_rupture_distance(r, Some(r), v, THETA);
+        assert_eq!(exact_equal, cf::willett_rupture_equal(r, v, THETA));
+        for rel in [1e-10, 1e-8, 1e-6] {
+            let rj = r * (1.0 + rel);
+            let s = PendularBridge::willett_rupture_distance(r, Some(rj), v, THETA);
+            assert_eq!(
+                s,
+                PendularBridge::willett_rupture_distance(rj, Some(r), v, THETA)
+            );
+            // Basis: eq 52 at ρ = 1 is eq 53 identically (Willett et al. 2000), and dS/dρ and
+            // dS/dR are O(S): a radius change of `rel` moves S by a few `rel`.
+            assert!(
+                (s / exact_equal - 1.0).abs() < 4.0 * rel,
+                "Δr/r = {rel}: {s} vs {exact_equal}"
+            );
+        }
+    }
+
+    /// A sphere facing a sphere a million times larger sees nearly a wall: its rupture
+    /// distance (eq 52, ρ → 0, R of eq 45 → 2R_i) and its in-contact force (eq 60 with
+    /// R → 2R_i, i.e. eq 59) approach the wall's. Basis: both differ from the limit by O(ρ)
+    /// with ρ = 1e-6: 1e-5.
+    #[test]
+    fn a_huge_sphere_is_the_wall_limit() {
+        let r = 11e-6;
+        let v = share(r, 1e-3);
+        let big = Some(1e6 * r);
+        let wall = PendularBridge::willett_rupture_distance(r, None, v, THETA);
+        let pair = PendularBridge::willett_rupture_distance(r, big, v, THETA);
+        assert_relative_eq!(pair, wall, max_relative = 1e-5);
+        let law = PendularBridge::default();
+        let f_wall = law.static_force(
+            &kinematics(r, None, 1e-9, Vec3::zeros()),
+            v,
+            0.0,
+            THETA,
+            GAMMA,
+        );
+        let f_pair = law.static_force(
+            &kinematics(r, big, 1e-9, Vec3::zeros()),
+            v,
+            0.0,
+            THETA,
+            GAMMA,
+        );
+        assert_relative_eq!(
+            f_wall,
+            4.0 * PI * r * GAMMA * THETA.cos(),
+            max_relative = 4.0 * EPS
+        );
+        assert_relative_eq!(f_pair, f_wall, max_relative = 1e-5);
+    }
+
+    /// Hand evaluations of the rupture fits at V* = V/R³ = 1e-3 (V*^{1/3} = 0.1, V*^{2/3} =
+    /// 0.01) for equal spheres of radius r (capillary radius R = r): Lian et al. (1993)
+    /// S_c = (1 + θ/2) · 0.1 r, Willett et al. (2000) S_c = (1 + θ/2)(0.1 + 0.001) r; at θ = 0
+    /// and θ = 0.2 rad (factor 1.1). Basis: two cube roots and a few products, 8ε.
+    #[test]
+    fn rupture_fits_by_hand() {
+        let r = 20e-6;
+        let v = 1e-3 * r * r * r;
+        let of = |rupture: BridgeRupture| PendularBridge {
+            rupture,
+            ..PendularBridge::default()
+        };
+        for (theta, factor) in [(0.0, 1.0), (0.2, 1.1)] {
+            let lian = of(BridgeRupture::Lian).rupture_distance(r, Some(r), v, theta);
+            let willett = of(BridgeRupture::Willett).rupture_distance(r, Some(r), v, theta);
+            assert_relative_eq!(lian, factor * 0.1 * r, max_relative = 8.0 * EPS);
+            assert_relative_eq!(willett, factor * 0.101 * r, max_relative = 8.0 * EPS);
+        }
+    }
+
+    /// A bridge forms at touching (gap ≤ 0) and not across a gap; it holds at exactly S_c and
+    /// ruptures beyond it ("H > S_c").
+    #[test]
+    fn formation_at_contact_rupture_strictly_beyond_s_c() {
+        let none = ContactHistory::default();
+        assert!(life_cycle_pending(0.0, &none));
+        assert!(life_cycle_pending(-1e-9, &none));
+        assert!(!life_cycle_pending(1e-15, &none));
+        let s_c = 1.2e-6;
+        let with = ContactHistory {
+            bridge: Some(Bridge {
+                volume: 1e-18,
+                from_i: 5e-19,
+                from_j: 5e-19,
+                rupture_distance: s_c,
+            }),
+            ..ContactHistory::default()
+        };
+        assert!(!life_cycle_pending(s_c, &with));
+        assert!(!life_cycle_pending(-1e-9, &with));
+        assert!(life_cycle_pending(s_c * (1.0 + 1e-12), &with));
+    }
+
+    /// One particle touching eight others, bridges formed in order: each takes the share
+    /// (16 % of the particle's liquid) while it lasts, so six get 16 %, the seventh the
+    /// remaining 4 % and the eighth nothing from it (the neighbour still gives its share, so
+    /// the bridge forms). Rupture gives each body back exactly what it gave. A pair that gives
+    /// nothing forms no bridge.
+    #[test]
+    fn shares_are_capped_by_the_free_liquid_and_returned_at_rupture() {
+        let held = 1.0e-15;
+        let mut free = vec![held; 9];
+        let share_of = vec![0.16 * held; 9];
+        let k = kinematics(22e-6, Some(11e-6), 1e-9, Vec3::zeros());
+        let mut histories = vec![ContactHistory::default(); 8];
+        for (n, h) in histories.iter_mut().enumerate() {
+            let mut account = LiquidAccount {
+                free: &mut free,
+                share: &share_of,
+                i: 0,
+                j: Some(n + 1),
+            };
+            form_or_rupture(&k, h, &mut account, |_| 1e-6);
+        }
+        let given: Vec<f64> = histories.iter().map(|h| h.bridge.unwrap().from_i).collect();
+        // Basis: the seventh is held − 6 × 16 % after six subtractions, 8ε of what is held.
+        for (n, g) in given.iter().enumerate() {
+            let expected = match n {
+                0..6 => 0.16,
+                6 => 0.04,
+                _ => 0.0,
+            } * held;
+            assert!((g - expected).abs() <= 8.0 * EPS * held, "bridge {n}: {g}");
+        }
+        assert_eq!(given[7], 0.0);
+        assert!(free[0].abs() <= 8.0 * EPS * held, "left {}", free[0]);
+        for h in &histories {
+            let b = h.bridge.unwrap();
+            assert_eq!(b.from_j, 0.16 * held);
+            assert_eq!(b.volume, b.from_i + b.from_j);
+        }
+        // Rupture, in reverse order: every body gets back what it gave.
+        let apart = kinematics(22e-6, Some(11e-6), -2e-6, Vec3::zeros());
+        for (n, h) in histories.iter_mut().enumerate().rev() {
+            let mut account = LiquidAccount {
+                free: &mut free,
+                share: &share_of,
+                i: 0,
+                j: Some(n + 1),
+            };
+            form_or_rupture(&apart, h, &mut account, |_| 1e-6);
+            assert!(h.bridge.is_none());
+        }
+        // Basis: one subtraction and one addition per bridge, 16ε for the eight.
+        for (n, f) in free.iter().enumerate() {
+            assert!((f - held).abs() <= 16.0 * EPS * held, "body {n}: {f}");
+        }
+        // Nothing to give: no bridge.
+        let mut dry = vec![0.0; 2];
+        let mut h = ContactHistory::default();
+        let mut account = LiquidAccount {
+            free: &mut dry,
+            share: &[0.0, 0.0],
+            i: 0,
+            j: Some(1),
+        };
+        form_or_rupture(&k, &mut h, &mut account, |_| 1e-6);
+        assert!(h.bridge.is_none());
+    }
+
+    /// Nase et al. (2001), eqs 55/56, against hand evaluations: the normal (Reynolds)
+    /// coefficient 6πμR*²/H and the tangential 6πμR*[(8/15) ln(R*/H) + 0.9588] (Goldman, Cox
+    /// & Brenner 1967), at ln(R*/H) = 15/8 (so the bracket is 1.9588) and at H_min = 1e-3 R*
+    /// (bracket (8/15)·3 ln 10 + 0.9588 = 4.642936148790473); below H_min the gap is clamped.
+    /// The force is c·v with these coefficients, odd in the velocity, and its normal and
+    /// tangential parts depend only on v_n and v_t. Basis: a handful of products, ln and exp:
+    /// 1e-14.
+    #[test]
+    fn nase_coefficients_by_hand() {
+        let liquid = Liquid::table_3_1();
+        let law = NaseViscous::default();
+        let r = 20e-6; // equal spheres: R* = 10 µm
+        let unit = 6.0 * PI * liquid.viscosity * 10e-6;
+        let apart = |gap: f64, v: Vec3| kinematics(r, Some(r), -gap, v);
+        let h = 10e-6 * (-15.0f64 / 8.0).exp();
+        let k = apart(h, Vec3::new(0.3, 0.0, 0.2));
+        assert_relative_eq!(
+            law.tangential_damping(&k, &liquid),
+            1.9588 * unit,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            law.normal_damping(&k, &liquid),
+            unit * 10e-6 / h,
+            max_relative = 1e-14
+        );
+        let at_min = apart(5e-9, Vec3::new(0.3, 0.0, 0.2)); // clamped to H_min = 10 nm
+        assert_relative_eq!(
+            law.tangential_damping(&at_min, &liquid),
+            4.642936148790473 * unit,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            law.normal_damping(&at_min, &liquid),
+            unit * 1e3,
+            max_relative = 1e-14
+        );
+        let closer = apart(1e-12, Vec3::new(0.3, 0.0, 0.2));
+        assert_eq!(
+            law.normal_damping(&closer, &liquid),
+            law.normal_damping(&at_min, &liquid)
+        );
+        assert_eq!(law.viscous(&closer, &liquid), law.viscous(&at_min, &liquid));
+        // F = c v, odd in v; normal from v_n only, tangential from v_t only.
+        let (f_n, f_t) = law.viscous(&k, &liquid);
+        assert_relative_eq!(
+            f_n,
+            law.normal_damping(&k, &liquid) * 0.2,
+            max_relative = 4.0 * EPS
+        );
+        assert_relative_eq!(
+            f_t.x,
+            -law.tangential_damping(&k, &liquid) * 0.3,
+            max_relative = 4.0 * EPS
+        );
+        let (g_n, g_t) = law.viscous(&apart(h, Vec3::new(-0.3, 0.0, -0.2)), &liquid);
+        assert_eq!((g_n, g_t), (-f_n, -f_t));
+        let (n_only, zero_t) = law.viscous(&apart(h, Vec3::new(0.0, 0.0, 0.2)), &liquid);
+        let (zero_n, t_only) = law.viscous(&apart(h, Vec3::new(0.3, 0.0, 0.0)), &liquid);
+        assert_eq!((n_only, t_only), (f_n, f_t));
+        assert_eq!((zero_n, zero_t), (0.0, Vec3::zeros()));
+    }
+
+    /// The static force of a pair does not depend on which body is i (bit for bit), and it
+    /// falls monotonically from touching to the rupture distance (Rabinovich eq 43, the
+    /// wall's eq 33 likewise).
+    #[test]
+    fn bridge_force_is_symmetric_and_falls_with_the_gap() {
+        let law = PendularBridge::default();
+        let (a, b) = (11e-6, 44e-6);
+        let v = share(a, 1e-2) + share(b, 1e-2);
+        for gap in [0.0, 1e-8, 1e-7, 1e-6] {
+            let ab = law.static_force(
+                &kinematics(a, Some(b), -gap, Vec3::zeros()),
+                v,
+                gap,
+                THETA,
+                GAMMA,
+            );
+            let ba = law.static_force(
+                &kinematics(b, Some(a), -gap, Vec3::zeros()),
+                v,
+                gap,
+                THETA,
+                GAMMA,
+            );
+            assert_eq!(ab, ba, "gap {gap}");
+        }
+        for r_j in [Some(b), None] {
+            let vol = share(a, 1e-2) + r_j.map_or(0.0, |r| share(r, 1e-2));
+            let s_c = law.rupture_distance(a, r_j, vol, THETA);
+            let mut last = f64::INFINITY;
+            for k in 1..=100 {
+                let gap = s_c * k as f64 / 100.0;
+                let f = law.static_force(
+                    &kinematics(a, r_j, -gap, Vec3::zeros()),
+                    vol,
+                    gap,
+                    THETA,
+                    GAMMA,
+                );
+                assert!(f > 0.0 && f < last, "{r_j:?} gap {gap}: {f} after {last}");
+                last = f;
+            }
+        }
+    }
+}
