@@ -545,3 +545,80 @@ fn fuzz_cli_numbers() {
         },
     );
 }
+
+// ---------------------------------------------------------------- regressions, by what broke
+//
+// Each saved crash is replayed above by its target's driver; here each is also a test named
+// after what broke, checking that the input is now refused, and how.
+
+fn fixture(target: &str, name: &str) -> Vec<u8> {
+    std::fs::read(fixtures_dir(target).join(name)).unwrap()
+}
+
+/// A saved CLI crash, parsed and run in process as `fuzz_cli_numbers` runs it.
+fn run_cli_fixture(name: &str) -> Result<(), String> {
+    let text = String::from_utf8(fixture("cli", name)).unwrap();
+    let argv = std::iter::once("capdem").chain(text.split('\u{1}'));
+    let cli =
+        <capdem::cli::Cli as clap::Parser>::try_parse_from(argv).map_err(|e| e.to_string())?;
+    capdem::cli::run(cli).map_err(|e| e.to_string())
+}
+
+/// The agglomerate target's 10-minute run (seed 2026, paper/reliability.md) died on an
+/// allocation abort: a 5 kB file whose bincode length prefix claimed 5.2e17 bytes. Payloads
+/// now decode under `checkpoint::DECODE_LIMIT_BYTES`, and the file is refused by that limit.
+#[test]
+fn regression_agglomerate_huge_length_prefix_aborted_allocation() {
+    let input = fixture("agglomerate", "huge_length_prefix");
+    let e = decode_agglomerate(Path::new("huge_length_prefix"), &input)
+        .unwrap_err()
+        .to_string();
+    let limit = format!(
+        "a length in the file claims more than the decode limit of {} bytes",
+        checkpoint::DECODE_LIMIT_BYTES
+    );
+    assert!(e.contains(&limit), "{e}");
+}
+
+/// The driver's first crash (seed 18): a mutated particle position far from the others made
+/// the characterisation's grid ask for 1.09e14 bytes (abort). An agglomerate's particles must
+/// now lie within twice its insertion radius of their centre of mass.
+#[test]
+fn regression_agglomerate_far_particle_aborted_on_a_1e14_byte_porosity_grid() {
+    let input = fixture("agglomerate", "far_particle.agg");
+    let e = decode_agglomerate(Path::new("far_particle.agg"), &input)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("distance to the centre of mass") && e.contains("(twice the insertion radius)"),
+        "{e}"
+    );
+}
+
+/// CLI target, seed 2026 case 5827: `bridge rupture --model young-laplace` with r1 = 35 pm
+/// indexed the fold search's 2-point history at n − 3 and panicked. The command line now
+/// refuses the volume by the pendular limit (the library's own fix is
+/// `regression_young_laplace_fold_search_panicked_after_a_failed_first_thinning`, in
+/// verification/reliability.rs).
+#[test]
+fn regression_cli_young_laplace_rupture_panicked_in_the_fold_search() {
+    let e = run_cli_fixture("bridge_rupture_young_laplace_small_r1").unwrap_err();
+    assert!(
+        e.contains("invalid r1: 3.53e-11") && e.contains("volume/R^3 at most 9.563115149540044"),
+        "{e}"
+    );
+}
+
+/// CLI target: `wet --time-step=2.66e-4` blew the 300-particle state apart, and the
+/// characterisation after the wetting asked `characterise::core_porosity` for 5.4e12 bytes
+/// (abort). The scene check now refuses the step (and the grid is bounded:
+/// `regression_core_porosity_grid_asked_5e12_bytes_and_looped_forever`, in
+/// verification/reliability.rs).
+#[test]
+fn regression_cli_wet_huge_time_step_aborted_on_a_5e12_byte_porosity_grid() {
+    let e = run_cli_fixture("wet_time_step_2.66e-4").unwrap_err();
+    assert!(
+        e.contains("invalid wetting.time_step: 2.66e-4 is outside the valid range (0, 1e-6] s"),
+        "{e}"
+    );
+}

@@ -309,7 +309,7 @@ fn a_forced_time_step_is_recorded() {
 /// endless). A scattered state is refused naming the grid's points and the bound, and the
 /// committed 4000-particle agglomerate keeps its characterisation bit for bit.
 #[test]
-fn the_porosity_grid_is_bounded() {
+fn regression_core_porosity_grid_asked_5e12_bytes_and_looped_forever() {
     use capdem::agglomerate::characterise::{MAX_POROSITY_POINTS, characterise};
     use capdem::analysis::{BondKind, BondModel};
     let model = BondModel::thesis(BondKind::Dry);
@@ -368,7 +368,7 @@ fn the_porosity_grid_is_bounded() {
 /// `bridge rupture --model young-laplace` indexed a 2-point history at n − 3 and panicked;
 /// the command line now refuses these volumes by the pendular limit, the library returns).
 #[test]
-fn the_fold_search_survives_a_failed_first_thinning() {
+fn regression_young_laplace_fold_search_panicked_after_a_failed_first_thinning() {
     use capdem::capillary::young_laplace::{BridgeSpec, SolverOptions, rupture};
     for (r1, r2, volume) in [(1e-5, None, 2.2e-8), (3.53e-11, Some(1e-5), 9.75e-25)] {
         let spec = BridgeSpec::new(r1, r2, volume, 0.0, 0.0, 0.073);
