@@ -249,9 +249,10 @@ fn has_number(line: &str, number: &str) -> bool {
         let before = i.checked_sub(1).map(|k| b[k]);
         let after = b.get(i + number.len()).copied();
         let after_next = b.get(i + number.len() + 1).copied();
-        !before.is_some_and(|c| c.is_ascii_digit() || c == b'.')
-            && !after.is_some_and(|c| c.is_ascii_digit())
-            && !(after == Some(b'.') && after_next.is_some_and(|c| c.is_ascii_digit()))
+        let joined_before = before.is_some_and(|c| c.is_ascii_digit() || c == b'.');
+        let joined_after = after.is_some_and(|c| c.is_ascii_digit())
+            || (after == Some(b'.') && after_next.is_some_and(|c| c.is_ascii_digit()));
+        !(joined_before || joined_after)
     })
 }
 
