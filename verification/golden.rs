@@ -318,7 +318,10 @@ fn golden_citations_point_at_their_table_in_the_thesis_text() {
     };
     for (name, text) in FILES {
         let head = header(text);
-        let ranges = line_ranges(text);
+        let first = &line_ranges(&head)[..1];
+        let mut ranges = line_ranges(text);
+        ranges.sort();
+        ranges.dedup();
         for &(a, b) in &ranges {
             assert!(
                 b <= lines.len(),
@@ -330,7 +333,6 @@ fn golden_citations_point_at_their_table_in_the_thesis_text() {
         // range. The text prints no number for some headings (3.3.2.3, "Simulation time
         // step"): a section whose number it never prints is held by its equations below.
         let item = cited_item(&head).unwrap();
-        let first = &ranges[..1];
         match item.strip_prefix("section ") {
             None => assert!(
                 near(first, &|l: &str| l.contains(item.as_str())),
