@@ -254,7 +254,7 @@ pub enum BridgeError {
 
 /// An exact bridge (SI units, forces attractive-positive).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Bridge {
+pub struct ExactBridge {
     /// Gorge-method force 2πγ y0 − π y0² Δp \[N\].
     pub force: f64,
     /// Contact-line force on sphere 1 \[N\]; equal to `force` up to the integration error.
@@ -1146,7 +1146,7 @@ impl Solver {
         Ok((neck, -neg))
     }
 
-    fn bridge(&self, shape: &Shape) -> Bridge {
+    fn bridge(&self, shape: &Shape) -> ExactBridge {
         let r1 = self.spec.r1;
         let gamma = self.spec.surface_tension;
         let (neck, p) = (shape.neck, shape.p);
@@ -1158,7 +1158,7 @@ impl Solver {
             .r2
             .is_none()
             .then(|| shape.contacts[1].state[1] * neck * r1);
-        Bridge {
+        ExactBridge {
             force: scale * (1.0 - 0.5 * p),
             force_contact_line: line(&shape.contacts[0]),
             force_contact_line_2: line(&shape.contacts[1]),
@@ -1181,7 +1181,7 @@ impl Solver {
 }
 
 /// Solves the stable bridge of `spec` (its volume at its separation).
-pub fn solve(spec: &BridgeSpec, opts: SolverOptions) -> Result<Bridge, BridgeError> {
+pub fn solve(spec: &BridgeSpec, opts: SolverOptions) -> Result<ExactBridge, BridgeError> {
     let solver = Solver::new(spec, opts)?;
     let target = spec.separation / spec.r1;
     let (a, b) = solver.stable_bracket(target)?;
@@ -1234,7 +1234,7 @@ pub fn rupture(spec: &BridgeSpec, opts: SolverOptions) -> Result<Rupture, Bridge
 /// sphere 1 (x < 0, neck at x = 0) to the contact line on solid 2.
 pub fn profile(
     spec: &BridgeSpec,
-    bridge: &Bridge,
+    bridge: &ExactBridge,
     opts: SolverOptions,
 ) -> Result<Vec<[f64; 2]>, BridgeError> {
     let solver = Solver::new(spec, opts)?;

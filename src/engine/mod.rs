@@ -376,12 +376,12 @@ impl Simulation {
                 if let Some(b) = h.bridge {
                     Some(Bond {
                         contact: id,
-                        kind: BondKind::LiquidBridge { volume: b.volume },
+                        kind: BondMechanism::LiquidBridge { volume: b.volume },
                     })
                 } else if adhesive && h.attached {
                     Some(Bond {
                         contact: id,
-                        kind: BondKind::Jkr,
+                        kind: BondMechanism::Jkr,
                     })
                 } else {
                     None

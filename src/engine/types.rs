@@ -97,7 +97,7 @@ impl std::fmt::Display for ContactId {
 
 /// What holds a bond together.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum BondKind {
+pub enum BondMechanism {
     /// An attached JKR contact (possibly necking).
     Jkr,
     /// A liquid bridge of this volume \[m³\].
@@ -113,7 +113,7 @@ pub struct Bond {
     /// The contact that is bonded.
     pub contact: ContactId,
     /// What holds it.
-    pub kind: BondKind,
+    pub kind: BondMechanism,
 }
 
 /// A run that stopped.

@@ -141,7 +141,7 @@ fn materials_table() -> Table {
             "Inputs, not results: nothing to recompute. capdem's golden tables read these constants from \
              golden/table_3_1_materials.toml."
                 .into(),
-            "Rolling friction 0.02 is printed for particle-wall; capdem uses it for particle-particle too (spec §2).".into(),
+            "Rolling friction 0.02 is printed for particle-wall; capdem uses it for particle-particle too (docs/model.md §8).".into(),
             "Viscosity is used as printed, 100 mPa s, though the text calls it water's (1 mPa s).".into(),
         ],
     }
@@ -1054,7 +1054,7 @@ fn rupture_pair_table(m: &Materials) -> Table {
                 big52
             ),
             "The thesis text (3.3.2.1) says eq 53 for every particle pair; its appendix used eq 52 for the unequal \
-             pair. capdem follows the appendix (spec §4); the eq-53 column shows the text's reading."
+             pair. capdem follows the appendix (docs/model.md §3.5); the eq-53 column shows the text's reading."
                 .into(),
             "Column \"exact (Young-Laplace)\": the fold of the constant-volume Young-Laplace family \
              (capdem::capillary::young_laplace::rupture, GSL rk8pd, tolerance 1e-10), same volume and angle; \
@@ -1136,13 +1136,13 @@ fn bond_energy_table(m: &Materials) -> Table {
     Table {
         id: "delta_bond_energies".into(),
         title: "Δ-number ingredients (eqs 67-69)".into(),
-        source: "thesis section 3.5 'Regime map' (thesis.txt lines 2422-2497); no values printed".into(),
+        source: "thesis section 3.5 'Regime map'; no values printed".into(),
         reading_column: None,
         extra_columns: vec![],
         rows,
         notes: vec![
             "Nothing is printed here: the thesis gives only Figure 4:7. The values pin capdem's ingredients.".into(),
-            "Eq 68: a0 from eq 15 with the cube root restored (spec §3), R* and E* of the pair.".into(),
+            "Eq 68: a0 from eq 15 with the cube root restored (docs/model.md §2.3), R* and E* of the pair.".into(),
             "Eq 69, δ_eq: the thesis integrates the constant in-contact capillary force (eq 60, R of eq 45 — \
              \"the effective radius defined as the harmonic mean according to equation 45\") \"over the \
              equilibrium overlap\" of the wet contact. With Hertz contacts and no van der Waals force the only \

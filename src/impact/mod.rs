@@ -4,7 +4,7 @@ pub mod guard;
 pub mod stopping;
 
 use crate::contact::{ContactHistory, LawKind};
-use crate::engine::{BondKind as EngineBondKind, ContactId, Simulation, SimulationState};
+use crate::engine::{BondMechanism, ContactId, Simulation, SimulationState};
 
 /// Whether a contact's history makes it a bond (see [`crate::analysis`]): a liquid bridge, or
 /// an attached contact of an adhesive (JKR) law.
@@ -45,7 +45,7 @@ pub fn wall_contacts_of_state(state: &SimulationState, law: LawKind) -> Vec<u32>
 pub fn bonds_and_wall_contacts(sim: &Simulation) -> (Vec<(u32, u32)>, Vec<u32>) {
     let (mut pairs, mut wall) = (Vec::new(), Vec::new());
     for b in sim.bonds() {
-        let _: EngineBondKind = b.kind;
+        let _: BondMechanism = b.kind;
         match b.contact {
             ContactId::Pair(i, j) => pairs.push((i, j)),
             ContactId::Wall(i) => wall.push(i),

@@ -190,26 +190,79 @@ pub(super) fn bridges(rows: &mut Vec<CheckRow>) {
     sim.set_liquid_content(ALPHA).unwrap(); // the eight bridges form here
     let held = ALPHA * sphere_volume(rc);
     let total0 = ALPHA * (sphere_volume(rc) + 8.0 * sphere_volume(rn));
-    let given: f64 = sim
+    // The centre's shares in the engine's (i, j) order: 16 % of what it held to each of the
+    // first six bridges, the 4 % left to the seventh, nothing to the eighth (docs/model.md §3.1).
+    let shares: Vec<(f64, f64)> = sim
         .contacts()
         .filter_map(|(id, h)| match (id, h.bridge) {
-            (crate::engine::ContactId::Pair(0, _), Some(b)) => Some(b.from_i),
+            (crate::engine::ContactId::Pair(0, _), Some(b)) => Some((b.from_i, b.from_j)),
             _ => None,
         })
-        .sum();
+        .collect();
+    let expected_share = |k: usize| match k {
+        0..6 => 0.16,
+        6 => 0.04,
+        _ => 0.0,
+    };
+    let share_err = if shares.len() == 8 {
+        shares
+            .iter()
+            .enumerate()
+            .map(|(k, (from_i, _))| (from_i / held - expected_share(k)).abs())
+            .fold(0.0, f64::max)
+    } else {
+        f64::INFINITY
+    };
+    rows.push(row(
+        "bridge",
+        "8 bridges on one particle: centre's share of each, max |given/held − (16 % × 6, 4 %, 0)|",
+        share_err,
+        0.0,
+        8.0 * f64::EPSILON,
+        "",
+        "the seventh is held minus six shares (six subtractions); the others copy the share",
+    ));
+    let given: f64 = shares.iter().map(|(from_i, _)| from_i).sum();
+    rows.push(row(
+        "bridge",
+        "8 bridges on one particle: liquid given / liquid held",
+        given / held,
+        1.0,
+        8.0 * f64::EPSILON,
+        "",
+        "all it held, given out; round-off of the eight-term sum",
+    ));
+    rows.push(row(
+        "bridge",
+        "8 bridges on one particle: centre's free liquid after formation / held",
+        sim.particles.liquid[0] / held,
+        0.0,
+        8.0 * f64::EPSILON,
+        "",
+        "held minus all shares (round-off of seven subtractions)",
+    ));
+    let neighbour_share = 0.16 * ALPHA * sphere_volume(rn);
+    let neighbour_err = shares
+        .iter()
+        .map(|(_, from_j)| (from_j / neighbour_share - 1.0).abs())
+        .fold(
+            if shares.is_empty() {
+                f64::INFINITY
+            } else {
+                0.0
+            },
+            f64::max,
+        );
+    rows.push(row(
+        "bridge",
+        "8 bridges on one particle: each neighbour's share, max |given/(16 % α_s V_n) − 1|",
+        neighbour_err,
+        0.0,
+        2.0 * f64::EPSILON,
+        "",
+        "one product per share",
+    ));
     let bridges = sim.bonds().len();
-    rows.push(CheckRow {
-        relation: Relation::AtMost,
-        ..row(
-            "bridge",
-            "8 bridges on one particle: liquid given / liquid held (16 % to six, 4 % to the 7th)",
-            given / held,
-            1.0,
-            2.0 * f64::EPSILON,
-            "",
-            "never more than held; round-off of the sum",
-        )
-    });
     rows.push(row(
         "bridge",
         "8 bridges on one particle: bridges formed (neighbours still give)",
