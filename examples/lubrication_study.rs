@@ -9,7 +9,7 @@
 
 use capdem::contact::LawKind;
 use capdem::engine::scenes::{LatticeCluster, onto_wall};
-use capdem::engine::{BondKind, ContactId, SimConfig, Simulation, ViscousIntegration, Wall};
+use capdem::engine::{BondMechanism, ContactId, SimConfig, Simulation, ViscousIntegration, Wall};
 use capdem::io::atomic::write_atomic;
 use capdem::state::Vec3;
 use plotters::prelude::*;
@@ -60,7 +60,9 @@ fn run(n: usize, duration: f64, speed: f64, integration: ViscousIntegration, dt:
     let captured: BTreeSet<u32> = bonds
         .iter()
         .filter_map(|b| match (b.contact, b.kind) {
-            (ContactId::Wall(i), BondKind::LiquidBridge { .. } | BondKind::Jkr) => Some(i),
+            (ContactId::Wall(i), BondMechanism::LiquidBridge { .. } | BondMechanism::Jkr) => {
+                Some(i)
+            }
             _ => None,
         })
         .collect();

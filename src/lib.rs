@@ -21,6 +21,7 @@ pub mod neighbors;
 pub mod reference;
 pub mod report;
 pub mod scene;
+pub mod size_distribution;
 pub mod state;
 pub mod sweep;
 pub mod timestep;

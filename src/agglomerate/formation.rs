@@ -1,6 +1,6 @@
 //! Dry agglomerate formation (thesis 3.3.3), and the agglomerate file all later stages read.
 //!
-//! 1. Radii from the Table 3:3 distribution (seeded, [`SizeDistribution::sample_radii`](crate::agglomerate::size_distribution::SizeDistribution::sample_radii)).
+//! 1. Radii from the Table 3:3 distribution (seeded, [`SizeDistribution::sample_radii`](crate::size_distribution::SizeDistribution::sample_radii)).
 //! 2. Random sequential non-overlapping insertion in a sphere, largest particles first (they
 //!    are the hardest to place), at a stated packing fraction (`insertion_packing`): the sphere
 //!    radius is (ΣV_p / φ_ins)^{1/3}·(3/4π)^{1/3}. The denser the start, the less distance the
@@ -30,7 +30,6 @@
 //! incident one. At rest, the velocities are set to zero before the file is written (the
 //! rigid drift of the whole is not damped by anything and would otherwise be kept).
 
-use crate::agglomerate::size_distribution::SplitMix64;
 use crate::analysis::BondKind;
 use crate::contact::{Conventions, LawKind};
 use crate::engine::{ExternalForce, SimConfig, Simulation, SimulationError, SimulationState};
@@ -38,6 +37,7 @@ use crate::error::{InputError, check};
 use crate::io::checkpoint::{self, CheckpointError};
 use crate::material::Materials;
 use crate::scene::Scene;
+use crate::size_distribution::SplitMix64;
 use crate::state::{Particles, Vec3};
 use crate::timestep::hertz_contact_time;
 use serde::{Deserialize, Serialize};

@@ -1,6 +1,6 @@
-//! The agglomerate: its particle size distribution, formation, wetting and characterisation.
+//! The agglomerate: formation, wetting and characterisation (its particle size distribution,
+//! an input of the scene, is [`crate::size_distribution`]).
 
 pub mod characterise;
 pub mod formation;
-pub mod size_distribution;
 pub mod wet;

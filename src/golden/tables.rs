@@ -5,7 +5,7 @@ use super::compute::{self, BRIDGE_SHARE, DT_FRACTION, MAX_IMPACT_SPEED, Pair, Ru
 use super::conventions::{self, SearchResult, product};
 use super::data::{self, Materials, Printed, PrintedEntry};
 use super::table::{Row, Table};
-use crate::agglomerate::size_distribution::{SizeClass, SizeDistribution};
+use crate::size_distribution::{SizeClass, SizeDistribution};
 use crate::timestep;
 
 const UM: f64 = 1e-6;

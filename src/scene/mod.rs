@@ -20,7 +20,6 @@ pub mod locate;
 pub mod protocol;
 pub mod reference;
 
-use crate::agglomerate::size_distribution::{SizeClass, SizeDistribution, SplitMix64};
 use crate::contact::{
     BridgeForce, BridgeRupture, ContactForceRadius, Conventions, ConventionsPreset, FrictionLimit,
     JkrBreak, LawKind,
@@ -29,6 +28,7 @@ use crate::engine::{SimConfig, Simulation, ViscousIntegration, Wall};
 use crate::error::{InputError, check};
 use crate::impact::stopping::StoppingRule;
 use crate::material::{Interaction, Liquid, Material, Materials};
+use crate::size_distribution::{SizeClass, SizeDistribution, SplitMix64};
 use crate::state::{Particles, Vec3};
 use protocol::{FormationSettings, RestCriterion};
 use serde::{Deserialize, Serialize};
