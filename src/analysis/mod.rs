@@ -24,6 +24,7 @@
 pub mod dbscan;
 pub mod energy;
 pub mod regime;
+pub mod stopping;
 
 pub use dbscan::{Clustering, PointKind, dbscan};
 pub use energy::{BondKind, BondModel};

@@ -1,7 +1,8 @@
 //! Impact runs: the agglomerate thrown at the wall and run until its analysis settles.
 
 pub mod guard;
-pub mod stopping;
+/// The stopping rule (it judges the analysis time series, so it lives in [`crate::analysis`]).
+pub use crate::analysis::stopping;
 
 use crate::contact::{ContactHistory, LawKind};
 use crate::engine::{BondMechanism, ContactId, Simulation, SimulationState};

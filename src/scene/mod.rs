@@ -20,13 +20,13 @@ pub mod locate;
 pub mod protocol;
 pub mod reference;
 
+use crate::analysis::stopping::StoppingRule;
 use crate::contact::{
     BridgeForce, BridgeRupture, ContactForceRadius, Conventions, ConventionsPreset, FrictionLimit,
     JkrBreak, LawKind,
 };
 use crate::engine::{SimConfig, Simulation, ViscousIntegration, Wall};
 use crate::error::{InputError, check};
-use crate::impact::stopping::StoppingRule;
 use crate::material::{Interaction, Liquid, Material, Materials};
 use crate::size_distribution::{SizeClass, SizeDistribution, SplitMix64};
 use crate::state::{Particles, Vec3};
@@ -307,7 +307,7 @@ pub struct SizeDistributionSpec {
     pub radii: Option<Vec<f64>>,
 }
 
-/// Formation of the dry agglomerate (thesis 3.3.3; [`crate::agglomerate::formation`]).
+/// Formation of the dry agglomerate (thesis 3.3.3; `agglomerate::formation`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FormationSpec {
@@ -348,7 +348,7 @@ impl Default for FormationSpec {
     }
 }
 
-/// Wetting of a dry agglomerate ([`crate::agglomerate::wet`]).
+/// Wetting of a dry agglomerate (`agglomerate::wet`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WettingSpec {
@@ -381,7 +381,7 @@ impl Default for WettingSpec {
 }
 
 /// The stopping rule of an impact, in units of the run's own scales
-/// ([`crate::impact::run::default_stopping`]): t = (gap + R)/V with R the agglomerate's
+/// (`impact::run::default_stopping`): t = (gap + R)/V with R the agglomerate's
 /// equivalent radius and V the impact speed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -431,7 +431,7 @@ impl StoppingSpec {
     }
 }
 
-/// One impact ([`crate::impact::run`]).
+/// One impact (`impact::run`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImpactSpec {

@@ -64,7 +64,7 @@ pub struct FormationSettings {
     pub insertion_packing: f64,
     /// Formation force / class-averaged weight (thesis: 10).
     pub force_factor: f64,
-    /// Time step \[s\]; `None`: [`crate::agglomerate::formation::formation_time_step`].
+    /// Time step \[s\]; `None`: `agglomerate::formation::formation_time_step`.
     pub time_step: Option<f64>,
     /// When each stage counts as at rest.
     pub rest: RestCriterion,
