@@ -386,9 +386,9 @@ pub fn cross_check_impact(a: ImpactRequest) -> Result<(), Box<dyn std::error::Er
     )?;
     let agg = AgglomerateFile::load(&a.agglomerate)?;
     agg.check_version()?;
-    super::mapping::supported(agg.law).map_err(|message| InputError::Malformed {
+    super::mapping::supported(agg.law).map_err(|e| InputError::Malformed {
         field: format!("{} law", a.agglomerate.display()),
-        message,
+        message: e.to_string(),
     })?;
     let dir = &a.output;
     std::fs::create_dir_all(dir.join("lammps"))?;

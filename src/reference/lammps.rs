@@ -59,6 +59,9 @@ pub enum LammpsError {
     /// A scene or a value read back that capdem cannot map or use.
     #[error("LAMMPS: {0}")]
     Data(String),
+    /// The scene cannot be mapped onto LAMMPS.
+    #[error("LAMMPS: {0}")]
+    Mapping(#[from] super::mapping::MappingError),
 }
 
 type OpenNoMpi = unsafe extern "C" fn(c_int, *mut *mut c_char, *mut *mut c_void) -> *mut c_void;

@@ -31,6 +31,23 @@ use crate::contact::{JkrGeometry, LawKind};
 use crate::material::{Materials, PairMaterial, PairTable, reduced_mass, reduced_radius};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
+use thiserror::Error;
+
+/// Why a capdem scene cannot be mapped onto LAMMPS's GRANULAR package.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MappingError {
+    /// The law has a part LAMMPS cannot run (named, with the reason).
+    #[error("{law}: {reason}")]
+    UnsupportedLaw {
+        /// The law's scene name.
+        law: &'static str,
+        /// What LAMMPS lacks.
+        reason: &'static str,
+    },
+    /// More than one particle material (the mapping calibrates one).
+    #[error("particle_materials.len: {0} materials; the LAMMPS mapping takes exactly 1")]
+    Materials(usize),
+}
 
 /// LAMMPS's JKR break separation over capdem's |δ_c|: (3/16)^{1/3} / ((3/4)·4^{1/3}) with γ = W/2,
 /// i.e. the separation of the JKR force minimum a = a0/2^{2/3} over that of a = a0/6^{2/3}.
@@ -84,16 +101,26 @@ pub fn rolling_stiffness(p: &PairMaterial, reduced_radius: f64) -> f64 {
 }
 
 /// The capdem laws LAMMPS can run.
-pub fn supported(law: LawKind) -> Result<(), String> {
-    match law {
-        LawKind::Hertz | LawKind::HertzFrictionless | LawKind::DryJkr | LawKind::JkrFrictionless => Ok(()),
-        LawKind::DryJkrFormation => Err("dry_jkr_formation: LAMMPS's twisting models (marshall, sds) are not capdem's torque on the whole relative rotation".into()),
-        LawKind::DryJkrNetLimit => Err("dry_jkr_net_limit: LAMMPS's JKR friction limit is |F_ne + 2F_pulloff|, not the net force".into()),
-        LawKind::WetHertzBridge | LawKind::WetHertzBridgeStatic | LawKind::WetHertzExactBridge => Err(format!(
-            "{}: LAMMPS's GRANULAR package has no liquid bridge (no pendular capillary force with liquid transfer, no Willett rupture, no Nase lubrication); wet impacts cannot be cross-checked",
-            law.name()
-        )),
-    }
+pub fn supported(law: LawKind) -> Result<(), MappingError> {
+    let reason = match law {
+        LawKind::Hertz
+        | LawKind::HertzFrictionless
+        | LawKind::DryJkr
+        | LawKind::JkrFrictionless => return Ok(()),
+        LawKind::DryJkrFormation => {
+            "LAMMPS's twisting models (marshall, sds) are not capdem's torque on the whole relative rotation"
+        }
+        LawKind::DryJkrNetLimit => {
+            "LAMMPS's JKR friction limit is |F_ne + 2F_pulloff|, not the net force"
+        }
+        LawKind::WetHertzBridge | LawKind::WetHertzBridgeStatic | LawKind::WetHertzExactBridge => {
+            "LAMMPS's GRANULAR package has no liquid bridge (no pendular capillary force with liquid transfer, no Willett rupture, no Nase lubrication); wet impacts cannot be cross-checked"
+        }
+    };
+    Err(MappingError::UnsupportedLaw {
+        law: law.name(),
+        reason,
+    })
 }
 
 /// Radius classes: atom types whose pair coefficients are calibrated at one radius each.
@@ -153,13 +180,14 @@ pub struct Mapping {
 impl Mapping {
     /// The mapping of `law` and `materials`; refuses a law LAMMPS cannot run or more than
     /// one particle material.
-    pub fn new(law: LawKind, materials: Materials, classes: RadiusClasses) -> Result<Self, String> {
+    pub fn new(
+        law: LawKind,
+        materials: Materials,
+        classes: RadiusClasses,
+    ) -> Result<Self, MappingError> {
         supported(law)?;
         if materials.particles.len() != 1 {
-            return Err(format!(
-                "particle_materials.len: {} materials; the LAMMPS mapping takes exactly 1",
-                materials.particles.len()
-            ));
+            return Err(MappingError::Materials(materials.particles.len()));
         }
         let density = materials.particles[0].density;
         Ok(Mapping {
@@ -325,7 +353,14 @@ mod tests {
     #[test]
     fn wet_laws_are_refused_with_what_lammps_lacks() {
         let err = supported(LawKind::WetHertzBridge).unwrap_err();
-        assert!(err.contains("no liquid bridge"), "{err}");
+        assert!(err.to_string().contains("no liquid bridge"), "{err}");
+        assert!(matches!(
+            err,
+            MappingError::UnsupportedLaw {
+                law: "wet_hertz_bridge",
+                ..
+            }
+        ));
     }
 
     #[test]

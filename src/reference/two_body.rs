@@ -168,8 +168,7 @@ impl LammpsTwoBody {
         dt: f64,
         integrate: bool,
     ) -> Result<Self, LammpsError> {
-        let map = Mapping::new(law, m.clone(), RadiusClasses::log_spaced(&[RADIUS], 1))
-            .map_err(LammpsError::Data)?;
+        let map = Mapping::new(law, m.clone(), RadiusClasses::log_spaced(&[RADIUS], 1))?;
         let mut lmp = Lammps::open()?;
         let l = 20.0 * RADIUS;
         let mut s = String::new();

@@ -1,7 +1,7 @@
 //! CSV, Markdown and SVG output of the two-body study.
 
 use crate::dt_study::two_body::{CaseResult, Geometry, Model, Outcome, run};
-use crate::report::plot::{Series, loglog_svg};
+use crate::report::plot::{PlotError, Series, loglog_svg};
 
 /// The time steps the tables show errors at \[s\] (the thesis's 0.1 ns, then the list).
 pub const TABLE_DTS: [f64; 6] = [0.1e-9, 0.2e-9, 0.5e-9, 1e-9, 2e-9, 5e-9];
@@ -235,7 +235,7 @@ pub fn markdown(results: &[CaseResult], candidates: &[CandidateRun], command: &s
 }
 
 /// Error against dt, one curve per case of `model`, as an SVG.
-pub fn error_figure(results: &[CaseResult], model: Model) -> Result<String, String> {
+pub fn error_figure(results: &[CaseResult], model: Model) -> Result<String, PlotError> {
     let mut series = Vec::new();
     for r in results.iter().filter(|r| r.case.model == model) {
         let points = r

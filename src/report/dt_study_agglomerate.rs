@@ -1,7 +1,7 @@
 //! CSV, Markdown and SVG output of the agglomerate impact study.
 
 use crate::dt_study::agglomerate::{ImpactRun, Ladder, impact_errors};
-use crate::report::plot::{Series, loglog_svg};
+use crate::report::plot::{PlotError, Series, loglog_svg};
 
 fn pct(x: f64) -> String {
     if x.is_infinite() {
@@ -163,7 +163,7 @@ pub fn markdown(ladders: &[Ladder], setup: &str, command: &str) -> String {
 
 /// Work-precision figure: error (largest of the four) against run time, one curve per ladder,
 /// with each ladder's noise floor dashed.
-pub fn work_precision_svg(ladders: &[Ladder]) -> Result<String, String> {
+pub fn work_precision_svg(ladders: &[Ladder]) -> Result<String, PlotError> {
     let mut series = Vec::new();
     for l in ladders {
         let points: Vec<(f64, f64)> = l
@@ -209,7 +209,7 @@ pub fn work_precision_svg(ladders: &[Ladder]) -> Result<String, String> {
 }
 
 /// Kinetic energy / incident against time for every stable run of `ladder` (µs on the axis).
-pub fn kinetic_svg(ladder: &Ladder) -> Result<String, String> {
+pub fn kinetic_svg(ladder: &Ladder) -> Result<String, PlotError> {
     let end_time = ladder.end_time;
     let curve = |r: &ImpactRun| -> Vec<(f64, f64)> {
         let n = r.kinetic_history.len();

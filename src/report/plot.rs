@@ -2,6 +2,17 @@
 //! colours, fonts and padded axis ranges (the sweep figures).
 
 use plotters::prelude::*;
+use thiserror::Error;
+
+/// A chart that plotters could not draw: the chart's title and plotters' message.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{chart}: plotting failed: {message}")]
+pub struct PlotError {
+    /// The chart's title.
+    pub chart: String,
+    /// What plotters reported.
+    pub message: String,
+}
 
 /// One curve: a name for the legend and its (x, y) points; points that are not finite and
 /// positive are left out (a log axis cannot show them).
@@ -17,6 +28,20 @@ pub struct Series {
 
 /// A log–log chart of `series`, with `title` and axis labels, as an SVG string.
 pub fn loglog_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    size: (u32, u32),
+) -> Result<String, PlotError> {
+    loglog_svg_text(title, x_label, y_label, series, size).map_err(|message| PlotError {
+        chart: title.to_string(),
+        message,
+    })
+}
+
+/// [`loglog_svg`] with plotters' error as text.
+fn loglog_svg_text(
     title: &str,
     x_label: &str,
     y_label: &str,
@@ -103,6 +128,20 @@ pub fn loglog_svg(
 
 /// A line chart with linear axes of `series` (no markers), as an SVG string.
 pub fn lines_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    size: (u32, u32),
+) -> Result<String, PlotError> {
+    lines_svg_text(title, x_label, y_label, series, size).map_err(|message| PlotError {
+        chart: title.to_string(),
+        message,
+    })
+}
+
+/// [`lines_svg`] with plotters' error as text.
+fn lines_svg_text(
     title: &str,
     x_label: &str,
     y_label: &str,
