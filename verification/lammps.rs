@@ -4,8 +4,8 @@
 //! Needs the reference installed by `scripts/ensure-lammps.sh` (`make test` runs it first). A
 //! missing or broken library FAILS these tests: the cross-check is not optional.
 
-use capdem::reference::impact::ImpactRequest;
 use capdem::contact::{Conventions, ConventionsPreset};
+use capdem::reference::impact::ImpactRequest;
 use capdem::reference::two_body::{self, Convention};
 use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
