@@ -30,6 +30,7 @@ FACTORS = {
     "f7_no_viscous_in_overlap": ("F7", "no viscous force in overlap"),
     "f8_reduced_radius": ("F8", "eq 60 with R* instead of 2R*"),
     "c_f1_f4": ("F1+F4", "friction limit on the net force, JKR break at zero overlap"),
+    "c_f1_f4_cap24": ("F1+F4", "c_f1_f4 with twice the time cap (max_time_factor 24): how far its capped runs are from settled"),
     "f11_hmin_0.01": ("F11", "lubrication cut-off H_min = 1e-2 R*"),
     "c_f6_f11": ("F6+F11", "water viscosity and H_min = 1e-2 R*"),
     "c_f6_f7": ("F6+F7", "water viscosity, no viscous force in overlap"),

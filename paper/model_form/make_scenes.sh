@@ -47,6 +47,9 @@ variant c_f6_f7 's/^viscosity = 0.1 /viscosity = 0.001 /' 's/^viscous_in_overlap
 variant c_f6_f7_f11 's/^viscosity = 0.1 /viscosity = 0.001 /' 's/^viscous_in_overlap = true/viscous_in_overlap = false/' 's/^min_separation_ratio = 0.001 /min_separation_ratio = 0.01 /'
 # The dry conventions that moved most, together (no parameter changed).
 variant c_f1_f4 's/^friction_limit = "total_plus_pull_off"/friction_limit = "net"/' 's/^jkr_break = "critical_overlap"/jkr_break = "zero_overlap"/'
+# The same with twice the time cap (c_f1_f4's 2 and 3 m/s runs end at 12 (gap + R)/V with the
+# count still moving): how far below the settled count those runs are.
+variant c_f1_f4_cap24 's/^friction_limit = "total_plus_pull_off"/friction_limit = "net"/' 's/^jkr_break = "critical_overlap"/jkr_break = "zero_overlap"/' 's/^max_time_factor = 12.0 /max_time_factor = 24.0 /'
 for k in 0.5 0.25 0.1; do
   scale_w "$k" < "$base" > "$out/.f10_w$k.tmp"
   "$capdem" scene check "$out/.f10_w$k.tmp" > /dev/null 2>&1
