@@ -317,7 +317,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         Err(e) => {
             // Leave what we have: the last checkpoint stays, the series so far is written.
             impact.write_series(&args.output.join(SERIES_FILE))?;
-            return Err(e);
+            return Err(e.into());
         }
     };
     impact.write_series(&args.output.join(SERIES_FILE))?;

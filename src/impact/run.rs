@@ -203,6 +203,42 @@ pub fn write_scene(dir: &Path, scene: &str) -> Result<(), Box<dyn std::error::Er
         .map_err(|e| format!("cannot write {}: {e}", path.display()).into())
 }
 
+/// Why an impact run stopped without a verdict.
+#[derive(Debug, thiserror::Error)]
+pub enum ImpactError {
+    /// The energy guard found a gain beyond its tolerance (the diagnosis is the guard's).
+    #[error(transparent)]
+    Guard(#[from] GuardError),
+    /// The engine blew up (particle, contact and a stable step, as the engine reports them).
+    #[error(transparent)]
+    Simulation(#[from] crate::engine::SimulationError),
+    /// A checkpoint could not be written.
+    #[error(transparent)]
+    Checkpoint(#[from] checkpoint::CheckpointError),
+    /// An output could not be written: the operation and the path.
+    #[error("cannot {operation} {}: {source}", path.display())]
+    Io {
+        /// What was being done ("write", "write dumps into").
+        operation: &'static str,
+        /// The file or folder.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+}
+
+impl ImpactError {
+    /// A `map_err` adapter for an I/O error of `operation` on `path`.
+    fn io(operation: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> ImpactError {
+        let path = path.to_path_buf();
+        move |source| ImpactError::Io {
+            operation,
+            path,
+            source,
+        }
+    }
+}
+
 /// A time step run above the engine's stable estimate on the user's explicit request.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForcedTimeStep {
@@ -620,7 +656,7 @@ impl Impact {
         dir: Option<&Path>,
         stop_after_samples: Option<u64>,
         mut progress: impl FnMut(&Simulation),
-    ) -> Result<Option<ImpactOutcome>, Box<dyn std::error::Error>> {
+    ) -> Result<Option<ImpactOutcome>, ImpactError> {
         // The runaway speed: what the step resolves, relative to the incident speed (the
         // engine's fixed 100 m/s refused a valid 99.9 m/s impact).
         let cap = crate::impact::guard::resolved_speed(&self.sim, self.ck.settings.velocity);
@@ -629,7 +665,8 @@ impl Impact {
             self.check_energy()?;
             let (_, a, _) = self.sample();
             if let Some(dir) = dir {
-                self.write_dumps(dir, &a)?;
+                self.write_dumps(dir, &a)
+                    .map_err(ImpactError::io("write dumps into", dir))?;
             }
         }
         loop {
@@ -644,11 +681,14 @@ impl Impact {
             let st = self.ck.settings;
             if let Some(dir) = dir {
                 if verdict != Verdict::Continue || (st.dump_every > 0 && k % st.dump_every == 0) {
-                    self.write_dumps(dir, &a)?;
+                    self.write_dumps(dir, &a)
+                        .map_err(ImpactError::io("write dumps into", dir))?;
                 }
                 if st.checkpoint_every > 0 && k % st.checkpoint_every == 0 {
                     self.save_checkpoint(&checkpoint_path(dir))?;
-                    self.write_series(&dir.join(SERIES_FILE))?;
+                    let series = dir.join(SERIES_FILE);
+                    self.write_series(&series)
+                        .map_err(ImpactError::io("write", &series))?;
                 }
             }
             if verdict != Verdict::Continue {
