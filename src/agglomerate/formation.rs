@@ -30,6 +30,7 @@
 //! incident one. At rest, the velocities are set to zero before the file is written (the
 //! rigid drift of the whole is not damped by anything and would otherwise be kept).
 
+use super::StageError;
 use crate::analysis::BondKind;
 use crate::contact::{Conventions, LawKind};
 use crate::engine::{ExternalForce, SimConfig, Simulation, SimulationError, SimulationState};
@@ -526,7 +527,7 @@ pub fn centripetal_magnitudes(p: &Particles, class: &[usize], factor: f64) -> Ve
 pub fn form(
     settings: &FormationSettings,
     progress: impl FnMut(&str, f64, f64),
-) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+) -> Result<AgglomerateFile, StageError> {
     let mut scene = Scene::thesis();
     scene.set_formation(settings);
     form_scene(&scene, progress)
@@ -537,7 +538,7 @@ pub fn form(
 pub fn form_scene(
     scene: &Scene,
     mut progress: impl FnMut(&str, f64, f64),
-) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+) -> Result<AgglomerateFile, StageError> {
     scene.validate()?;
     let settings = &scene.formation_settings()?;
     check("force_factor", settings.force_factor, "(0, inf)", |x| {
@@ -592,12 +593,11 @@ pub fn form_scene(
         )?;
         let reference = scene.formation.reference_speed;
         if report.peak_speed > reference {
-            return Err(format!(
-                "formation stage {name}: peak speed {:e} m/s exceeds the {reference} m/s \
-                 the time step was chosen for; pass a smaller --time-step",
-                report.peak_speed
-            )
-            .into());
+            return Err(StageError::TooFast {
+                stage: name.to_string(),
+                peak_speed: report.peak_speed,
+                reference_speed: reference,
+            });
         }
         stages.push(report);
     }

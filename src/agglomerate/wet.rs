@@ -15,6 +15,7 @@
 //! treatment ([`WetSettings::viscous_integration`]) the estimate drops the viscous term and
 //! the step is contact-limited (41 ns against 0.67 ns at 4000 particles; paper/performance.md).
 
+use super::StageError;
 use crate::agglomerate::formation::{AgglomerateFile, RestCriterion, StageReport, run_to_rest};
 use crate::analysis::BondKind;
 use crate::engine::{SimConfig, Simulation, ViscousIntegration};
@@ -129,7 +130,7 @@ pub fn wet(
     dry: &AgglomerateFile,
     settings: &WetSettings,
     progress: impl FnMut(f64, f64),
-) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+) -> Result<AgglomerateFile, StageError> {
     let mut scene = dry.scene()?;
     settings.apply_to(&mut scene);
     wet_scene(dry, &scene, settings.max_steps, progress)
@@ -143,7 +144,7 @@ pub fn wet_scene(
     scene: &Scene,
     max_steps: f64,
     progress: impl FnMut(f64, f64),
-) -> Result<AgglomerateFile, Box<dyn std::error::Error>> {
+) -> Result<AgglomerateFile, StageError> {
     let scene = &scene.with_geometry_of(&dry.scene()?);
     scene.validate()?;
     let mut sim = wet_simulation_of(dry, scene)?;
