@@ -196,11 +196,11 @@ pub fn file_digest(path: &Path) -> std::io::Result<String> {
 pub const SCENE_FILE: &str = "scene.toml";
 
 /// Writes a run's resolved scene (TOML text from [`Scene::to_toml`]) into `dir`, annotated.
-pub fn write_scene(dir: &Path, scene: &str) -> Result<(), Box<dyn std::error::Error>> {
+pub fn write_scene(dir: &Path, scene: &str) -> Result<(), ImpactError> {
     let scene = Scene::parse(scene)?;
     let path = dir.join(SCENE_FILE);
     crate::io::atomic::write_atomic(&path, crate::scene::reference::annotated(&scene).as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", path.display()).into())
+        .map_err(ImpactError::io("write", &path))
 }
 
 /// Why an impact run stopped without a verdict.
@@ -215,6 +215,9 @@ pub enum ImpactError {
     /// A checkpoint could not be written.
     #[error(transparent)]
     Checkpoint(#[from] checkpoint::CheckpointError),
+    /// The run's scene text could not be read back.
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
     /// An output could not be written: the operation and the path.
     #[error("cannot {operation} {}: {source}", path.display())]
     Io {
@@ -1018,7 +1021,7 @@ pub enum SavedState {
 }
 
 /// Reads an agglomerate file or an impact checkpoint, telling them apart by their version.
-pub fn saved_kind(path: &Path) -> Result<SavedState, Box<dyn std::error::Error>> {
+pub fn saved_kind(path: &Path) -> Result<SavedState, LoadError> {
     #[derive(Deserialize)]
     struct Head {
         version: u32,
