@@ -15,10 +15,53 @@ use crate::io::checkpoint;
 use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 
-type BoxError = Box<dyn std::error::Error>;
+/// Why making a sweep's agglomerate or running one of its impacts stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The plan's scene could not be read.
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    /// A cached agglomerate could not be read.
+    #[error(transparent)]
+    Load(#[from] crate::impact::run::LoadError),
+    /// Forming or wetting failed.
+    #[error(transparent)]
+    Stage(#[from] crate::agglomerate::StageError),
+    /// An agglomerate could not be saved.
+    #[error(transparent)]
+    Checkpoint(#[from] checkpoint::CheckpointError),
+    /// A value out of range.
+    #[error(transparent)]
+    Input(#[from] crate::error::InputError),
+    /// The impact run failed.
+    #[error(transparent)]
+    Impact(#[from] crate::impact::run::ImpactError),
+    /// The settings or the summary could not be written as JSON.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// An output could not be written: the path and the system's error.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// The final picture could not be drawn.
+    #[error("{0}")]
+    Picture(String),
+    /// The impact ended without a verdict (cannot happen without a sample limit).
+    #[error("impact stopped without a verdict")]
+    NoVerdict,
+}
+
+/// A `map_err` adapter for a failed write of `path`.
+fn write_error(path: PathBuf) -> impl FnOnce(std::io::Error) -> RunError {
+    move |source| RunError::Write { path, source }
+}
 
 /// The plan's scene (the thesis's if it has none).
-pub fn plan_scene(plan: &SweepPlan) -> Result<Scene, BoxError> {
+pub fn plan_scene(plan: &SweepPlan) -> Result<Scene, RunError> {
     Ok(match &plan.scene {
         Some(text) => Scene::parse(text)?,
         None => Scene::thesis(),
@@ -40,7 +83,7 @@ pub fn agglomerate(
     dir: &Path,
     plan: &SweepPlan,
     key: AgglomerateKey,
-) -> Result<AgglomerateFile, BoxError> {
+) -> Result<AgglomerateFile, RunError> {
     let path = agglomerate_path(dir, key);
     if path.is_file() {
         return Ok(crate::impact::run::load_agglomerate(&path)?);
@@ -77,7 +120,7 @@ pub fn run_case(
     plan: &SweepPlan,
     case: &SweepCase,
     out: &Path,
-) -> Result<String, BoxError> {
+) -> Result<String, RunError> {
     let agg = agglomerate(dir, plan, AgglomerateKey::of(case))?;
     // The agglomerate's scene is the plan's (it was made with it).
     let mut scene = scene_of(&agg)?;
@@ -91,18 +134,20 @@ pub fn run_case(
     impact.ck.settings.dump_every = 0;
     impact.ck.settings.checkpoint_every = 0;
     let settings = serde_json::to_string_pretty(impact.settings())?;
-    write_atomic(&out.join("settings.json"), settings.as_bytes())?;
+    let settings_path = out.join("settings.json");
+    write_atomic(&settings_path, settings.as_bytes()).map_err(write_error(settings_path))?;
     let clock = std::time::Instant::now();
-    let outcome = impact
-        .run(None, None, |_| {})?
-        .ok_or("impact stopped without a verdict")?;
-    impact.write_series(&out.join(SERIES_FILE))?;
+    let outcome = impact.run(None, None, |_| {})?.ok_or(RunError::NoVerdict)?;
+    let series = out.join(SERIES_FILE);
+    impact.write_series(&series).map_err(write_error(series))?;
     let s = outcome.analysis.summary.clone();
     let title = format!(
         "{}: {} fragmented, {} fragments",
         case.id, s.fragmented_particles, s.fragments
     );
-    impact.write_picture(&out.join("final.svg"), &outcome, title)?;
+    impact
+        .write_picture(&out.join("final.svg"), &outcome, title)
+        .map_err(RunError::Picture)?;
     let unmet = impact.assessment().unmet().join(", ");
     eprintln!(
         "{}: {:?}{} after {:.1} µs simulated, {:.1} s wall; {} fragmented",
