@@ -231,7 +231,7 @@ fn every_golden_file_loads_and_cites_the_thesis() {
     assert_eq!(data::csv_table("table_4_2_fragments.csv").rows.len(), 7);
 }
 
-/// The thesis text (`../shared/seed/thesis.txt`, README; `CAPDEM_THESIS` overrides), if present.
+/// The thesis text, where the README's introduction says it lies (`CAPDEM_THESIS` overrides), if present.
 fn thesis_text() -> Option<String> {
     let path = std::env::var_os("CAPDEM_THESIS")
         .map(std::path::PathBuf::from)
@@ -301,7 +301,7 @@ fn printed_values(name: &str) -> Vec<String> {
 #[test]
 fn golden_citations_point_at_their_table_in_the_thesis_text() {
     let Some(thesis) = thesis_text() else {
-        eprintln!("thesis text not found (../shared/seed/thesis.txt or CAPDEM_THESIS): skipped");
+        eprintln!("thesis text not found (see the README; or set CAPDEM_THESIS): skipped");
         return;
     };
     let lines: Vec<&str> = thesis.lines().collect();
