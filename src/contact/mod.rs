@@ -375,6 +375,7 @@ where
         self.bridge.update(k, p, history, account);
     }
 
+    #[inline(always)]
     fn pair(
         &self,
         k: &Kinematics,

@@ -25,6 +25,7 @@ impl NormalModel for Hertz {
     const BEYOND_CONTACT: bool = false;
     const ADHESIVE: bool = false;
 
+    #[inline(always)]
     fn normal(
         &self,
         k: &Kinematics,
@@ -260,6 +261,7 @@ impl NormalModel for Jkr {
     const BEYOND_CONTACT: bool = true;
     const ADHESIVE: bool = true;
 
+    #[inline(always)]
     fn normal(
         &self,
         k: &Kinematics,

@@ -20,6 +20,7 @@ impl SubModel for NoFriction {
 
 impl TangentialModel for NoFriction {
     const ACTIVE: bool = false;
+    #[inline(always)]
     fn tangential(
         &self,
         _k: &Kinematics,
@@ -68,6 +69,7 @@ impl SubModel for Mindlin {
 impl TangentialModel for Mindlin {
     const ACTIVE: bool = true;
 
+    #[inline(always)]
     fn tangential(
         &self,
         k: &Kinematics,
@@ -158,6 +160,7 @@ impl SubModel for ConstantTorque {
 impl RollingModel for ConstantTorque {
     const ACTIVE: bool = true;
 
+    #[inline(always)]
     fn rolling(&self, k: &Kinematics, p: &PairMaterial, n: &NormalState) -> Vec3 {
         if n.tension && !self.in_tension {
             return Vec3::zeros();
@@ -204,6 +207,7 @@ impl SubModel for ConstantTorqueTwisting {
 impl RollingModel for ConstantTorqueTwisting {
     const ACTIVE: bool = true;
 
+    #[inline(always)]
     fn rolling(&self, k: &Kinematics, p: &PairMaterial, n: &NormalState) -> Vec3 {
         if n.tension && !self.in_tension {
             return Vec3::zeros();

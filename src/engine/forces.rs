@@ -1,7 +1,7 @@
 //! The force pass: bridge life cycle, pair and wall forces, and their accumulation in a
 //! fixed order (the same bits whatever the thread count).
 
-use super::stability::{contact_dt, stability_damping};
+use super::stability::{StableStep, stability_damping};
 use super::*;
 use crate::contact::PairForce;
 use crate::material::Liquid;
@@ -263,13 +263,13 @@ impl Simulation {
         // 3. Accumulation, always in the fixed order: each particle's pairs in (i, j) order,
         //    then its wall contact.
         dampers.clear();
-        let mut min_dt = f64::INFINITY;
-        let stable_dt = |pf: &PairForce, reduced_mass: f64| {
-            contact_dt(
+        let mut stable = StableStep::NONE;
+        let add_stable = |stable: &mut StableStep, pf: &PairForce, reduced_mass: f64| {
+            stable.add(
                 pf.stiffness,
                 stability_damping(pf, integration),
                 reduced_mass,
-            )
+            );
         };
         // In parallel (without the per-contact exponential update, which needs every
         // particle's load first): the pair forces into the buffer, then each particle gathers
@@ -281,7 +281,7 @@ impl Simulation {
             // each) with the sequential pass's own expressions (torques as in `apply`).
             pair_sums.clear();
             pair_sums.resize(neighbors.pairs.len(), None);
-            min_dt = neighbors
+            stable = neighbors
                 .pairs
                 .par_iter()
                 .zip(pair_history.par_iter_mut())
@@ -298,9 +298,11 @@ impl Simulation {
                         viscous_normal: pf.viscous_normal,
                         normal: c.kin.normal,
                     });
-                    Some(stable_dt(&pf, c.kin.reduced_mass))
+                    let mut one = StableStep::NONE;
+                    add_stable(&mut one, &pf, c.kin.reduced_mass);
+                    Some(one)
                 })
-                .reduce(|| f64::INFINITY, f64::min);
+                .reduce(|| StableStep::NONE, StableStep::join);
             let sums = &*pair_sums;
             if implicit_on {
                 dampers.par_extend(
@@ -339,6 +341,32 @@ impl Simulation {
                     }
                 });
         }
+        if !gathered && !parallel && !exponential {
+            // Sequential: accumulate each pair as soon as it is computed (same order, same
+            // bits as the buffered path, without the buffer's memory traffic). `apply`'s
+            // expressions in its order, written out: handing each result to it through
+            // memory stalled on the stores just made (store forwarding; 0.87× the step).
+            for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
+                let (i, j) = (i as usize, j as usize);
+                let Some((c, pf)) = bodies.pair_force(law, i, j, history, dt) else {
+                    continue;
+                };
+                if implicit_on && pf.viscous_normal > 0.0 {
+                    dampers.push(Damper {
+                        i: i as u32,
+                        j: Some(j as u32),
+                        c: pf.viscous_normal,
+                        normal: c.kin.normal,
+                    });
+                }
+                let lever = c.kin.normal.cross(&pf.tangential);
+                force[i] += pf.force;
+                torque[i] += c.lever_i * lever + pf.rolling_torque;
+                force[j] -= pf.force;
+                torque[j] += c.lever_j * lever - pf.rolling_torque;
+                add_stable(&mut stable, &pf, c.kin.reduced_mass);
+            }
+        }
         // One contact (j = None: the wall) at a time.
         let mut apply =
             |i: usize, j: Option<usize>, r: &mut PairResult, counts: &[u32], loads: &[f64]| {
@@ -373,31 +401,10 @@ impl Simulation {
                     force[j] -= pf.force;
                     torque[j] += r.lever_j * lever - pf.rolling_torque;
                 }
-                min_dt = min_dt.min(stable_dt(pf, r.reduced_mass));
+                add_stable(&mut stable, pf, r.reduced_mass);
             };
-        if gathered {
-            // Done above.
-        } else if !parallel && !exponential {
-            // Sequential: accumulate each pair as soon as it is computed (same order, same
-            // bits as the buffered path, without the buffer's memory traffic).
-            // (Built in place, field by field: moving whole results costs a memmove each.)
-            for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
-                let (i, j) = (i as usize, j as usize);
-                let Some((c, force)) = bodies.pair_force(law, i, j, history, dt) else {
-                    continue;
-                };
-                let mut r = PairResult {
-                    force,
-                    lever_i: c.lever_i,
-                    lever_j: c.lever_j,
-                    normal: c.kin.normal,
-                    reduced_mass: c.kin.reduced_mass,
-                    normal_velocity: 0.0,
-                    tangential_velocity: Vec3::zeros(),
-                };
-                apply(i, Some(j), &mut r, viscous_count, viscous_load);
-            }
-        } else {
+        // The per-contact exponential update (sequential or not) needs every load first.
+        if exponential {
             pair_results.clear();
             pair_results.resize(neighbors.pairs.len(), None);
             if parallel {
@@ -472,7 +479,7 @@ impl Simulation {
                 implicit.apply(force, mass, dampers, step_dt);
             }
         }
-        *contact_stable_dt = min_dt;
+        *contact_stable_dt = stable.dt();
     }
 
     /// Whether the passes run on the rayon pool (results do not depend on it).
@@ -631,7 +638,7 @@ impl Bodies<'_> {
 
     /// Contact of particles i and j; `None` when `idle` and the surfaces are apart. Lever arms
     /// r − δ/2 put the contact point mid-overlap, so a rigid rotation gives v_rel = 0.
-    #[inline]
+    #[inline(always)]
     fn pair(&self, i: usize, j: usize, idle: bool, dt: f64) -> Option<ContactGeometry> {
         let d = self.position[j] - self.position[i];
         let touch = self.radius[i] + self.radius[j];
@@ -667,7 +674,7 @@ impl Bodies<'_> {
     }
 
     /// Contact of particle i with the wall; `None` when `idle` and apart.
-    #[inline]
+    #[inline(always)]
     fn wall(&self, i: usize, wall: &Wall, idle: bool, dt: f64) -> Option<ContactGeometry> {
         let overlap = self.radius[i] - wall.distance(&self.position[i]);
         if idle && overlap < 0.0 {

@@ -115,6 +115,7 @@ impl Simulation {
 
 /// A particle is fine while its state is finite and its speed at most `max_speed` (a NaN
 /// speed fails the comparison too); otherwise the step is a blow-up.
+#[inline(always)]
 pub(super) fn particle_fine(x: &Vec3, v: &Vec3, w: &Vec3, max_speed: f64) -> bool {
     [x, v, w].iter().all(|u| u.iter().all(|c| c.is_finite())) && v.norm() <= max_speed
 }
@@ -145,4 +146,45 @@ pub(super) fn contact_dt(stiffness: f64, damping: f64, reduced_mass: f64) -> f64
         f64::INFINITY
     };
     spring.min(damper)
+}
+
+/// [`contact_dt`]'s minimum over many contacts, with one square root in all: it keeps the
+/// smallest m*/k and m*/c and takes 2√· at the end. The same bits as the minimum of
+/// [`contact_dt`]: a correctly rounded √ is monotone, and 2m*/c = 2(m*/c) exactly.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StableStep {
+    mass_per_stiffness: f64,
+    mass_per_damping: f64,
+}
+
+impl StableStep {
+    /// No contact yet: an unbounded step.
+    pub(super) const NONE: StableStep = StableStep {
+        mass_per_stiffness: f64::INFINITY,
+        mass_per_damping: f64::INFINITY,
+    };
+
+    /// Adds one contact's spring and damper.
+    #[inline]
+    pub(super) fn add(&mut self, stiffness: f64, damping: f64, reduced_mass: f64) {
+        if stiffness > 0.0 {
+            self.mass_per_stiffness = self.mass_per_stiffness.min(reduced_mass / stiffness);
+        }
+        if damping > 0.0 {
+            self.mass_per_damping = self.mass_per_damping.min(reduced_mass / damping);
+        }
+    }
+
+    /// The bounds of both sets of contacts.
+    pub(super) fn join(self, other: StableStep) -> StableStep {
+        StableStep {
+            mass_per_stiffness: self.mass_per_stiffness.min(other.mass_per_stiffness),
+            mass_per_damping: self.mass_per_damping.min(other.mass_per_damping),
+        }
+    }
+
+    /// The stable step \[s\] (infinite without contacts).
+    pub(super) fn dt(self) -> f64 {
+        (2.0 * self.mass_per_stiffness.sqrt()).min(2.0 * self.mass_per_damping)
+    }
 }
