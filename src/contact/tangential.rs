@@ -94,8 +94,9 @@ impl TangentialModel for Mindlin {
         let damping = restitution_damping(p.beta, stiffness, k.reduced_mass);
         let mut force = -stiffness * spring - damping * v_t;
         let limit = p.friction * n.limit_force;
-        let magnitude = force.norm();
-        if magnitude > limit {
+        // |F| > limit tested on the squares: the root is needed only when sliding.
+        if force.norm_squared() > limit * limit {
+            let magnitude = force.norm();
             force *= if magnitude > 0.0 {
                 limit / magnitude
             } else {
