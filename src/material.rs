@@ -255,7 +255,7 @@ impl Materials {
 
 /// Material part of a pair's effective quantities (radius- and mass-free), precomputed per
 /// material pair so the pair loop does no divisions of moduli.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PairMaterial {
     /// E*, eq 10: 1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j \[Pa\].
     pub e_star: f64,
@@ -273,6 +273,12 @@ pub struct PairMaterial {
     pub friction: f64,
     /// Rolling friction coefficient μ_r [-].
     pub rolling_friction: f64,
+    /// JKR's c = √(2πW/E*) in δ(a) = a²/R* − c√a [m^{1/2}], once per material pair.
+    #[serde(skip_serializing)]
+    pub jkr_adhesion: f64,
+    /// JKR's √(8πWE*) in F(a) = 4E*a³/(3R*) − √(8πWE*) a^{3/2} [N/m^{3/2}].
+    #[serde(skip_serializing)]
+    pub jkr_force_root: f64,
 }
 
 impl PairMaterial {
@@ -286,21 +292,24 @@ impl PairMaterial {
         );
         let e_star = crate::formulas::effective_modulus(e_a, nu_a, e_b, nu_b);
         let g_star = crate::formulas::effective_shear_modulus(e_a, nu_a, e_b, nu_b);
+        let surface_energy = (a.surface_energy * b.surface_energy).sqrt();
         PairMaterial {
             e_star,
             g_star,
-            surface_energy: (a.surface_energy * b.surface_energy).sqrt(),
+            surface_energy,
             contact_angle: 0.5 * (a.contact_angle + b.contact_angle),
             restitution: interaction.restitution,
             beta: interaction.beta(),
             friction: interaction.friction,
             rolling_friction: interaction.rolling_friction,
+            jkr_adhesion: (2.0 * PI * surface_energy / e_star).sqrt(),
+            jkr_force_root: (8.0 * PI * surface_energy * e_star).sqrt(),
         }
     }
 }
 
 /// Precomputed [`PairMaterial`] for every particle–particle and particle–wall material pair.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PairTable {
     count: usize,
     particle_particle: Vec<PairMaterial>,

@@ -149,6 +149,18 @@ impl JkrGeometry {
     /// (δ ≥ 0) with a warm start on the stable branch x_c is not needed (the root lies above
     /// (cR*)^{1/3} > x_c, and slope > 0 ⟺ x > x_c), which saves a cube root per contact.
     fn contact_radius_from(&self, overlap: f64, guess: f64, c: f64, xc: Option<f64>) -> f64 {
+        self.contact_root_from(overlap, guess, c, xc).1
+    }
+
+    /// [`Self::contact_radius_from`] as (x, a) with x = √a (the hot path reuses x).
+    #[inline(always)]
+    fn contact_root_from(
+        &self,
+        overlap: f64,
+        guess: f64,
+        c: f64,
+        xc: Option<f64>,
+    ) -> (f64, f64) {
         let r = self.reduced_radius;
         let critical = || xc.unwrap_or_else(|| self.critical_root_and_overlap(c).0);
         let g = |x: f64| x.powi(4) / r - c * x - overlap;
@@ -159,7 +171,8 @@ impl JkrGeometry {
             x = critical() * (1.0 + 1e-6);
             if x == 0.0 {
                 // W = 0 (Hertz): the root is (R*δ)^{1/4}.
-                return (r * overlap.max(0.0)).sqrt();
+                let a = (r * overlap.max(0.0)).sqrt();
+                return (a.sqrt(), a);
             }
         }
         // In tension the root can come within round-off of x_c: keep the iteration above it.
@@ -180,7 +193,7 @@ impl JkrGeometry {
             }
             x = next;
         }
-        x * x
+        (x, x * x)
     }
 }
 
@@ -275,7 +288,7 @@ impl NormalModel for Jkr {
             }
             history.attached = true;
         }
-        let c = jkr.adhesion_coefficient();
+        let c = p.jkr_adhesion; // = jkr.adhesion_coefficient(), once per material pair
         // Every break point is ≤ 0: only a contact in tension can break (and needs x_c).
         let tension = k.overlap < 0.0;
         let mut xc = None;
