@@ -26,6 +26,35 @@
 use crate::state::Vec3;
 use rayon::prelude::*;
 use std::collections::{HashMap, VecDeque};
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Multiply-rotate hash of the cell keys (the rustc/Firefox "Fx" scheme): the std map's
+/// SipHash, built against hostile keys, took about a tenth of a whole impact's time in the
+/// 27 lookups per point of every sample's fragment count (paper/performance.md §7).
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_i64(&mut self, word: i64) {
+        self.write_u64(word as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 /// Role of a point in the clustering.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -82,7 +111,8 @@ pub fn neighbour_lists(points: &[Vec3], radius: f64) -> Vec<Vec<u32>> {
     // Points sorted by cell; each cell maps to its range in `order`.
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
     order.sort_unstable_by_key(|&i| (cells[i as usize], i));
-    let mut ranges: HashMap<[i64; 3], (usize, usize)> = HashMap::new();
+    let mut ranges: HashMap<[i64; 3], (usize, usize), BuildHasherDefault<CellHasher>> =
+        HashMap::default();
     let mut start = 0;
     while start < order.len() {
         let key = cells[order[start] as usize];

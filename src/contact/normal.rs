@@ -154,13 +154,7 @@ impl JkrGeometry {
 
     /// [`Self::contact_radius_from`] as (x, a) with x = √a (the hot path reuses x).
     #[inline(always)]
-    fn contact_root_from(
-        &self,
-        overlap: f64,
-        guess: f64,
-        c: f64,
-        xc: Option<f64>,
-    ) -> (f64, f64) {
+    fn contact_root_from(&self, overlap: f64, guess: f64, c: f64, xc: Option<f64>) -> (f64, f64) {
         let r = self.reduced_radius;
         let critical = || xc.unwrap_or_else(|| self.critical_root_and_overlap(c).0);
         let g = |x: f64| x.powi(4) / r - c * x - overlap;

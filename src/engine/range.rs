@@ -77,7 +77,10 @@ impl Simulation {
             .iter()
             .cloned()
             .fold(f64::INFINITY, f64::min);
-        let skin = 0.1 * r_min.min(1.0);
+        // Half the smallest radius: a wider skin lists more idle pairs (cheap to reject) but
+        // rebuilds less often; 0.5 r_min ran a dry and a wet impact in 0.83× and 0.85× the
+        // time of 0.1 r_min, with the same bits (paper/performance.md §7).
+        let skin = 0.5 * r_min.min(1.0);
         let old_pairs = std::mem::take(&mut self.neighbors.pairs);
         let old_history = std::mem::take(&mut self.pair_history);
         self.neighbors.build(
