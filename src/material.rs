@@ -265,6 +265,9 @@ pub struct PairMaterial {
     pub surface_energy: f64,
     /// Effective contact angle (θ_i + θ_j)/2 \[rad\].
     pub contact_angle: f64,
+    /// cos of `contact_angle`, once per material pair (the bridge force's cos θ) [-].
+    #[serde(skip_serializing)]
+    pub cos_contact_angle: f64,
     /// Restitution coefficient e [-].
     pub restitution: f64,
     /// β = ln e/√(ln²e + π²) ≤ 0 (eq 6) [-].
@@ -293,11 +296,13 @@ impl PairMaterial {
         let e_star = crate::formulas::effective_modulus(e_a, nu_a, e_b, nu_b);
         let g_star = crate::formulas::effective_shear_modulus(e_a, nu_a, e_b, nu_b);
         let surface_energy = (a.surface_energy * b.surface_energy).sqrt();
+        let contact_angle = 0.5 * (a.contact_angle + b.contact_angle);
         PairMaterial {
             e_star,
             g_star,
             surface_energy,
-            contact_angle: 0.5 * (a.contact_angle + b.contact_angle),
+            contact_angle,
+            cos_contact_angle: contact_angle.cos(),
             restitution: interaction.restitution,
             beta: interaction.beta(),
             friction: interaction.friction,

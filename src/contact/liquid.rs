@@ -162,6 +162,21 @@ impl PendularBridge {
         theta: f64,
         gamma: f64,
     ) -> f64 {
+        self.static_force_cos(k, volume, gap, (theta, theta.cos()), gamma)
+    }
+
+    /// [`Self::static_force`] with `angle` = (θ, cos θ), cos θ from the pair's material (the
+    /// pair loop's form, the same bits).
+    #[inline(always)]
+    pub fn static_force_cos(
+        &self,
+        k: &Kinematics,
+        volume: f64,
+        gap: f64,
+        angle: (f64, f64),
+        gamma: f64,
+    ) -> f64 {
+        let (theta, cos_theta) = angle;
         match self.force {
             BridgeForce::Exact => {
                 CapillaryTable::builtin().force(k.radius_i, k.radius_j, volume, gap, theta, gamma)
@@ -171,17 +186,17 @@ impl PendularBridge {
                     (ContactForceRadius::Reduced, Some(_)) => k.reduced_radius,
                     _ => Self::capillary_radius(k),
                 };
-                cf::contact_force(radius, theta, gamma)
+                cf::contact_force_cos(radius, cos_theta, gamma)
             }
             BridgeForce::Rabinovich => match k.radius_j {
-                Some(_) => cf::rabinovich_sphere_sphere(
+                Some(_) => cf::rabinovich_sphere_sphere_cos(
                     Self::capillary_radius(k),
                     volume,
                     gap,
-                    theta,
+                    angle,
                     gamma,
                 ),
-                None => cf::rabinovich_sphere_plate(k.radius_i, volume, gap, theta, gamma),
+                None => cf::rabinovich_sphere_plate_cos(k.radius_i, volume, gap, angle, gamma),
             },
         }
     }
@@ -214,11 +229,11 @@ impl BridgeModel for PendularBridge {
         history: &ContactHistory,
     ) -> f64 {
         match history.bridge {
-            Some(b) => self.static_force(
+            Some(b) => self.static_force_cos(
                 k,
                 b.volume,
                 k.gap(),
-                p.contact_angle,
+                (p.contact_angle, p.cos_contact_angle),
                 liquid.surface_tension,
             ),
             None => 0.0,
