@@ -279,9 +279,6 @@ pub struct PairMaterial {
     /// JKR's c = √(2πW/E*) in δ(a) = a²/R* − c√a [m^{1/2}], once per material pair.
     #[serde(skip_serializing)]
     pub jkr_adhesion: f64,
-    /// JKR's √(8πWE*) in F(a) = 4E*a³/(3R*) − √(8πWE*) a^{3/2} [N/m^{3/2}].
-    #[serde(skip_serializing)]
-    pub jkr_force_root: f64,
 }
 
 impl PairMaterial {
@@ -308,7 +305,6 @@ impl PairMaterial {
             friction: interaction.friction,
             rolling_friction: interaction.rolling_friction,
             jkr_adhesion: (2.0 * PI * surface_energy / e_star).sqrt(),
-            jkr_force_root: (8.0 * PI * surface_energy * e_star).sqrt(),
         }
     }
 }

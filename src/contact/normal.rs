@@ -149,12 +149,6 @@ impl JkrGeometry {
     /// (δ ≥ 0) with a warm start on the stable branch x_c is not needed (the root lies above
     /// (cR*)^{1/3} > x_c, and slope > 0 ⟺ x > x_c), which saves a cube root per contact.
     fn contact_radius_from(&self, overlap: f64, guess: f64, c: f64, xc: Option<f64>) -> f64 {
-        self.contact_root_from(overlap, guess, c, xc).1
-    }
-
-    /// [`Self::contact_radius_from`] as (x, a) with x = √a (the hot path reuses x).
-    #[inline(always)]
-    fn contact_root_from(&self, overlap: f64, guess: f64, c: f64, xc: Option<f64>) -> (f64, f64) {
         let r = self.reduced_radius;
         let critical = || xc.unwrap_or_else(|| self.critical_root_and_overlap(c).0);
         let g = |x: f64| x.powi(4) / r - c * x - overlap;
@@ -165,8 +159,7 @@ impl JkrGeometry {
             x = critical() * (1.0 + 1e-6);
             if x == 0.0 {
                 // W = 0 (Hertz): the root is (R*δ)^{1/4}.
-                let a = (r * overlap.max(0.0)).sqrt();
-                return (a.sqrt(), a);
+                return (r * overlap.max(0.0)).sqrt();
             }
         }
         // In tension the root can come within round-off of x_c: keep the iteration above it.
@@ -187,7 +180,7 @@ impl JkrGeometry {
             }
             x = next;
         }
-        (x, x * x)
+        x * x
     }
 }
 

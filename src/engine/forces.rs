@@ -345,7 +345,7 @@ impl Simulation {
             // Sequential: accumulate each pair as soon as it is computed (same order, same
             // bits as the buffered path, without the buffer's memory traffic). `apply`'s
             // expressions in its order, written out: handing each result to it through
-            // memory stalled on the stores just made (store forwarding; 0.87× the step).
+            // memory stalled on the stores just made (store forwarding; 0.80× the step).
             for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
                 let (i, j) = (i as usize, j as usize);
                 let Some((c, pf)) = bodies.pair_force(law, i, j, history, dt) else {
