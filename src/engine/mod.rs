@@ -686,6 +686,32 @@ mod tests {
         }
     }
 
+    /// The neighbour list only names candidates: rebuilding it before every step (more
+    /// often, and with other idle pairs listed, than the skin needs) gives the same bits.
+    /// The skin can therefore be chosen for speed alone (paper/performance.md §7).
+    #[test]
+    fn results_do_not_depend_on_neighbour_rebuilds() {
+        for law in [LawKind::DryJkr, LawKind::WetHertzBridge] {
+            let run = |every_step: bool| {
+                let mut sim = cloud(law);
+                for _ in 0..3000 {
+                    if every_step {
+                        sim.invalidate_neighbors();
+                    }
+                    sim.step().unwrap();
+                }
+                (sim.neighbor_builds(), digest(&sim))
+            };
+            let (builds, skin) = run(false);
+            let (rebuilds, every) = run(true);
+            assert!(
+                rebuilds >= 3000 && rebuilds > 10 * builds,
+                "{builds} {rebuilds}"
+            );
+            assert_eq!(skin, every, "{law:?}");
+        }
+    }
+
     /// The same on the wall (wall contacts and wall bridges, their events found in
     /// parallel), dry and wet.
     #[test]

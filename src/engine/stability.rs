@@ -188,3 +188,49 @@ impl StableStep {
         (2.0 * self.mass_per_stiffness.sqrt()).min(2.0 * self.mass_per_damping)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::scenes::SplitMix64;
+
+    /// The one-root accumulation is the minimum of the per-contact bounds bit for bit, over
+    /// stiffnesses and dampings spanning many decades, zeros (no spring, no damper) included,
+    /// and split into two halves joined as the parallel pass does.
+    #[test]
+    fn stable_step_is_the_minimum_of_contact_dt_bit_for_bit() {
+        let mut rng = SplitMix64(11);
+        for _ in 0..200 {
+            let contacts: Vec<(f64, f64, f64)> = (0..50)
+                .map(|_| {
+                    let k = if rng.next_f64() < 0.1 {
+                        0.0
+                    } else {
+                        10f64.powf(-2.0 + 8.0 * rng.next_f64())
+                    };
+                    let c = if rng.next_f64() < 0.3 {
+                        0.0
+                    } else {
+                        10f64.powf(-9.0 + 6.0 * rng.next_f64())
+                    };
+                    (k, c, 10f64.powf(-15.0 + 4.0 * rng.next_f64()))
+                })
+                .collect();
+            let expected = contacts
+                .iter()
+                .map(|&(k, c, m)| contact_dt(k, c, m))
+                .fold(f64::INFINITY, f64::min);
+            let (first, second) = contacts.split_at(17);
+            let half = |part: &[(f64, f64, f64)]| {
+                let mut s = StableStep::NONE;
+                part.iter().for_each(|&(k, c, m)| s.add(k, c, m));
+                s
+            };
+            assert_eq!(
+                half(first).join(half(second)).dt().to_bits(),
+                expected.to_bits()
+            );
+        }
+        assert_eq!(StableStep::NONE.dt(), f64::INFINITY);
+    }
+}
