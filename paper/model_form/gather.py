@@ -40,6 +40,7 @@ FACTORS = {
     "f10_w0.1": ("F10", "work of adhesion x 0.1"),
     "check_f10pp_f6_f7_f11": ("check", "F10pp with F6, F7, F11: its runs equal f10pp_w0.25's and c_f6_f7_f11's"),
     "f10pp_w0.25": ("F10pp", "particle-particle work of adhesion x 0.25, particle-wall as stated"),
+    "thesis_like": ("F1+F4+F6+F7+F11", "thesis_like.toml, the closest combination (its full map; at the scored conditions its parts' runs)"),
 }
 
 # Table 4:1 / 4:2 (fragmented, fragments, singles + binaries), and the 3 m/s text values
