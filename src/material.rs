@@ -266,8 +266,9 @@ pub struct PairMaterial {
     /// Effective contact angle (θ_i + θ_j)/2 \[rad\].
     pub contact_angle: f64,
     /// cos of `contact_angle`, once per material pair (the bridge force's cos θ) [-].
+    /// Derived by [`PairMaterial::new`], so not public: an edited copy cannot go stale.
     #[serde(skip_serializing)]
-    pub cos_contact_angle: f64,
+    pub(crate) cos_contact_angle: f64,
     /// Restitution coefficient e [-].
     pub restitution: f64,
     /// β = ln e/√(ln²e + π²) ≤ 0 (eq 6) [-].
@@ -276,9 +277,10 @@ pub struct PairMaterial {
     pub friction: f64,
     /// Rolling friction coefficient μ_r [-].
     pub rolling_friction: f64,
-    /// JKR's c = √(2πW/E*) in δ(a) = a²/R* − c√a [m^{1/2}], once per material pair.
+    /// JKR's c = √(2πW/E*) in δ(a) = a²/R* − c√a [m^{1/2}], once per material pair
+    /// (derived by [`PairMaterial::new`], as `cos_contact_angle`).
     #[serde(skip_serializing)]
-    pub jkr_adhesion: f64,
+    pub(crate) jkr_adhesion: f64,
 }
 
 impl PairMaterial {

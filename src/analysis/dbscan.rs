@@ -47,10 +47,6 @@ impl Hasher for CellHasher {
         self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 
-    fn write_i64(&mut self, word: i64) {
-        self.write_u64(word as u64);
-    }
-
     fn finish(&self) -> u64 {
         self.0
     }

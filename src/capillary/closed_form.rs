@@ -48,23 +48,10 @@ pub fn rabinovich_sphere_sphere(
     contact_angle: f64,
     surface_tension: f64,
 ) -> f64 {
-    let angle = (contact_angle, contact_angle.cos());
-    rabinovich_sphere_sphere_cos(radius, volume, separation, angle, surface_tension)
-}
-
-/// [`rabinovich_sphere_sphere`] with `angle` = (θ, cos θ): the pair loop computes cos θ once
-/// per material pair ([`crate::material::PairMaterial::cos_contact_angle`]); the same bits.
-pub fn rabinovich_sphere_sphere_cos(
-    radius: f64,
-    volume: f64,
-    separation: f64,
-    (contact_angle, cos_contact_angle): (f64, f64),
-    surface_tension: f64,
-) -> f64 {
     let h = separation.max(0.0);
     let d = immersion_height_sphere_sphere(radius, volume, h);
     let alpha = (2.0 * d / radius).sqrt();
-    let laplace = 2.0 * PI * radius * surface_tension * cos_contact_angle / (1.0 + h / (2.0 * d));
+    let laplace = 2.0 * PI * radius * surface_tension * contact_angle.cos() / (1.0 + h / (2.0 * d));
     let wetting = 2.0 * PI * radius * surface_tension * alpha.sin() * (contact_angle + alpha).sin();
     laplace + wetting
 }
@@ -98,22 +85,10 @@ pub fn rabinovich_sphere_plate(
     contact_angle: f64,
     surface_tension: f64,
 ) -> f64 {
-    let angle = (contact_angle, contact_angle.cos());
-    rabinovich_sphere_plate_cos(radius, volume, separation, angle, surface_tension)
-}
-
-/// [`rabinovich_sphere_plate`] with `angle` = (θ, cos θ) (as [`rabinovich_sphere_sphere_cos`]).
-pub fn rabinovich_sphere_plate_cos(
-    radius: f64,
-    volume: f64,
-    separation: f64,
-    (contact_angle, cos_contact_angle): (f64, f64),
-    surface_tension: f64,
-) -> f64 {
     let h = separation.max(0.0);
     let d = immersion_height_sphere_plate(radius, volume, h);
     let alpha = filling_angle_sphere_plate(radius, volume, h);
-    let laplace = 4.0 * PI * radius * surface_tension * cos_contact_angle / (1.0 + h / d);
+    let laplace = 4.0 * PI * radius * surface_tension * contact_angle.cos() / (1.0 + h / d);
     let wetting = 2.0 * PI * radius * surface_tension * alpha.sin() * (contact_angle + alpha).sin();
     laplace + wetting
 }
@@ -124,7 +99,8 @@ pub fn contact_force(capillary_radius: f64, contact_angle: f64, surface_tension:
     contact_force_cos(capillary_radius, contact_angle.cos(), surface_tension)
 }
 
-/// [`contact_force`] from cos θ (as [`rabinovich_sphere_sphere_cos`]).
+/// [`contact_force`] from cos θ: the pair loop takes cos θ once per material pair, with the
+/// same bits.
 pub fn contact_force_cos(
     capillary_radius: f64,
     cos_contact_angle: f64,

@@ -162,21 +162,21 @@ impl PendularBridge {
         theta: f64,
         gamma: f64,
     ) -> f64 {
-        self.static_force_cos(k, volume, gap, (theta, theta.cos()), gamma)
+        self.static_force_cos(k, volume, gap, theta, theta.cos(), gamma)
     }
 
-    /// [`Self::static_force`] with `angle` = (θ, cos θ), cos θ from the pair's material (the
-    /// pair loop's form, the same bits).
+    /// [`Self::static_force`] given cos θ too: the pair loop's form, cos θ from the pair's
+    /// material; it enters the in-contact force (eq 60), the common case (the same bits).
     #[inline(always)]
     pub fn static_force_cos(
         &self,
         k: &Kinematics,
         volume: f64,
         gap: f64,
-        angle: (f64, f64),
+        theta: f64,
+        cos_theta: f64,
         gamma: f64,
     ) -> f64 {
-        let (theta, cos_theta) = angle;
         match self.force {
             BridgeForce::Exact => {
                 CapillaryTable::builtin().force(k.radius_i, k.radius_j, volume, gap, theta, gamma)
@@ -189,14 +189,14 @@ impl PendularBridge {
                 cf::contact_force_cos(radius, cos_theta, gamma)
             }
             BridgeForce::Rabinovich => match k.radius_j {
-                Some(_) => cf::rabinovich_sphere_sphere_cos(
+                Some(_) => cf::rabinovich_sphere_sphere(
                     Self::capillary_radius(k),
                     volume,
                     gap,
-                    angle,
+                    theta,
                     gamma,
                 ),
-                None => cf::rabinovich_sphere_plate_cos(k.radius_i, volume, gap, angle, gamma),
+                None => cf::rabinovich_sphere_plate(k.radius_i, volume, gap, theta, gamma),
             },
         }
     }
@@ -233,7 +233,8 @@ impl BridgeModel for PendularBridge {
                 k,
                 b.volume,
                 k.gap(),
-                (p.contact_angle, p.cos_contact_angle),
+                p.contact_angle,
+                p.cos_contact_angle,
                 liquid.surface_tension,
             ),
             None => 0.0,

@@ -343,6 +343,19 @@ mod tests {
         JkrGeometry::new(&p, 10e-6)
     }
 
+    /// The pair loop's c (precomputed per material pair) is JKR's c, bit for bit, and the
+    /// bridge's cos θ is cos of the pair's contact angle.
+    #[test]
+    fn precomputed_pair_constants_are_their_formulas() {
+        let p = pair_material();
+        let c = geometry().adhesion_coefficient();
+        assert_eq!(p.jkr_adhesion.to_bits(), c.to_bits());
+        assert_eq!(
+            p.cos_contact_angle.to_bits(),
+            p.contact_angle.cos().to_bits()
+        );
+    }
+
     #[test]
     fn normalised_forms_agree() {
         let j = geometry();

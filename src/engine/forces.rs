@@ -344,8 +344,8 @@ impl Simulation {
         if !gathered && !parallel && !exponential {
             // Sequential: accumulate each pair as soon as it is computed (same order, same
             // bits as the buffered path, without the buffer's memory traffic). `apply`'s
-            // expressions in its order, written out: handing each result to it through
-            // memory stalled on the stores just made (store forwarding; 0.80× the step).
+            // steps in its order, without it: handing each result to it through memory
+            // stalled on the stores just made (store forwarding; 0.80× the step).
             for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
                 let (i, j) = (i as usize, j as usize);
                 let Some((c, pf)) = bodies.pair_force(law, i, j, history, dt) else {
@@ -359,11 +359,8 @@ impl Simulation {
                         normal: c.kin.normal,
                     });
                 }
-                let lever = c.kin.normal.cross(&pf.tangential);
-                force[i] += pf.force;
-                torque[i] += c.lever_i * lever + pf.rolling_torque;
-                force[j] -= pf.force;
-                torque[j] += c.lever_j * lever - pf.rolling_torque;
+                let levers = (c.lever_i, c.lever_j);
+                add_contact(force, torque, (i, Some(j)), &c.kin.normal, levers, &pf);
                 add_stable(&mut stable, &pf, c.kin.reduced_mass);
             }
         }
@@ -393,15 +390,9 @@ impl Simulation {
                         });
                     }
                 }
-                let pf = &r.force;
-                let lever = r.normal.cross(&pf.tangential);
-                force[i] += pf.force;
-                torque[i] += r.lever_i * lever + pf.rolling_torque;
-                if let Some(j) = j {
-                    force[j] -= pf.force;
-                    torque[j] += r.lever_j * lever - pf.rolling_torque;
-                }
-                add_stable(&mut stable, pf, r.reduced_mass);
+                let levers = (r.lever_i, r.lever_j);
+                add_contact(force, torque, (i, j), &r.normal, levers, &r.force);
+                add_stable(&mut stable, &r.force, r.reduced_mass);
             };
         // The per-contact exponential update (sequential or not) needs every load first.
         if exponential {
@@ -485,6 +476,27 @@ impl Simulation {
     /// Whether the passes run on the rayon pool (results do not depend on it).
     pub(super) fn parallel(&self) -> bool {
         self.neighbors.pairs.len() >= self.parallel_min_pairs && rayon::current_num_threads() > 1
+    }
+}
+
+/// Adds one contact's force and torques to bodies i and j (`None`: the wall), the sequential
+/// passes' one expression: the force on i and its opposite on j, each body's lever arm
+/// (`levers` = (i's, j's)) times n × F_t, and the rolling torque.
+#[inline(always)]
+fn add_contact(
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+    (i, j): (usize, Option<usize>),
+    normal: &Vec3,
+    (lever_i, lever_j): (f64, f64),
+    pf: &PairForce,
+) {
+    let lever = normal.cross(&pf.tangential);
+    force[i] += pf.force;
+    torque[i] += lever_i * lever + pf.rolling_torque;
+    if let Some(j) = j {
+        force[j] -= pf.force;
+        torque[j] += lever_j * lever - pf.rolling_torque;
     }
 }
 
