@@ -14,7 +14,12 @@ work="${2:-/tmp/capdem_model_form}"
 sweep="$here/../sweep"
 mkdir -p "$work"
 
-dry_agg() { echo "$sweep/thesis_dry/agglomerates/dry_seed$1.agg"; }
+dry_agg() { # seed variant
+  case "$2" in
+    f9_packing*) echo "$here/agglomerates/packing_${2#f9_packing}/dry_seed$1.agg" ;;  # form_f9.sh
+    *) echo "$sweep/thesis_dry/agglomerates/dry_seed$1.agg" ;;
+  esac
+}
 wet_agg() { # content seed
   case "$2" in
     1) if [ "$1" = 0.001 ]; then echo "$sweep/thesis_wet_iterative_0.1/agglomerates/wet0.001_seed1.agg";
@@ -40,7 +45,7 @@ cases() {
       local vels="$SHORT_VELOCITIES"
       case " $FULL_VARIANTS " in *" $v "*) vels="$DRY_VELOCITIES" ;; esac
       for vel in $vels; do
-        echo "$v dry_v${vel}_seed$seed $(dry_agg "$seed") $vel"
+        echo "$v dry_v${vel}_seed$seed $(dry_agg "$seed" "$v") $vel"
       done
     done
     for v in $WET_VARIANTS; do for c in $WET_CONTENTS; do for vel in $WET_VELOCITIES; do
@@ -63,6 +68,7 @@ one() { # variant case agglomerate velocity
   local start=$SECONDS
   local scene="$here/scenes/$variant.toml"
   [ -f "$scene" ] || scene="$here/$variant.toml"   # thesis_like.toml lies beside this script
+  case "$variant" in f9_packing*) scene="$here/scenes/as_stated.toml" ;; esac  # F9: the agglomerate varies
   if RAYON_NUM_THREADS=1 "$capdem" impact "$agg" --scene "$scene" \
        --velocity "$vel" --dump-every 0 --checkpoint-every 0 "${extra[@]}" \
        --output "$out" > "$out/stdout.json" 2> "$out/log.txt"; then
