@@ -40,10 +40,11 @@ FACTORS = {
     "f10_w0.1": ("F10", "work of adhesion x 0.1"),
     "check_f10pp_f6_f7_f11": ("check", "F10pp with F6, F7, F11: its runs equal f10pp_w0.25's and c_f6_f7_f11's"),
     "f10pp_w0.25": ("F10pp", "particle-particle work of adhesion x 0.25, particle-wall as stated"),
-    "f9_packing0.2": ("F9", "agglomerates formed at insertion packing 0.2 (form_f9.sh), as-stated impacts"),
+    "f9_packing0.2": ("F9", "agglomerates formed at insertion packing 0.2 (form.sh), as-stated impacts"),
     "f9_packing0.3": ("F9", "agglomerates formed again at the default 0.3 by today's build: F9's reference, and the spread of a last-bit change in the formation"),
-    "f9_packing0.35": ("F9", "agglomerates formed at insertion packing 0.35 (form_f9.sh), as-stated impacts"),
+    "f9_packing0.35": ("F9", "agglomerates formed at insertion packing 0.35 (form.sh), as-stated impacts"),
     "thesis_like": ("F1+F4+F6+F7+F11", "thesis_like.toml, the closest combination (its full map; at the scored conditions its parts' runs)"),
+    "thesis_like_formed": ("F1+F4+F6+F7+F11", "thesis_like.toml striking agglomerates formed with it (form.sh): the map's common-geometry check"),
 }
 
 # Table 4:1 / 4:2 (fragmented, fragments, singles + binaries), and the 3 m/s text values

@@ -16,7 +16,8 @@ mkdir -p "$work"
 
 dry_agg() { # seed variant
   case "$2" in
-    f9_packing*) echo "$here/agglomerates/packing_${2#f9_packing}/dry_seed$1.agg" ;;  # form_f9.sh
+    f9_packing*) echo "$here/agglomerates/packing_${2#f9_packing}/dry_seed$1.agg" ;;  # form.sh
+    thesis_like_formed) echo "$here/agglomerates/thesis_like/dry_seed$1.agg" ;;        # form.sh
     *) echo "$sweep/thesis_dry/agglomerates/dry_seed$1.agg" ;;
   esac
 }
@@ -68,7 +69,10 @@ one() { # variant case agglomerate velocity
   local start=$SECONDS
   local scene="$here/scenes/$variant.toml"
   [ -f "$scene" ] || scene="$here/$variant.toml"   # thesis_like.toml lies beside this script
-  case "$variant" in f9_packing*) scene="$here/scenes/as_stated.toml" ;; esac  # F9: the agglomerate varies
+  case "$variant" in  # the agglomerate varies, the scene is another's
+    f9_packing*) scene="$here/scenes/as_stated.toml" ;;
+    thesis_like_formed) scene="$here/thesis_like.toml" ;;
+  esac
   if RAYON_NUM_THREADS=1 "$capdem" impact "$agg" --scene "$scene" \
        --velocity "$vel" --dump-every 0 --checkpoint-every 0 "${extra[@]}" \
        --output "$out" > "$out/stdout.json" 2> "$out/log.txt"; then
