@@ -2,8 +2,8 @@
 # F9, the agglomerate's structure: forms seeds 1–3 of the thesis scene at insertion packings
 # 0.2, 0.3 and 0.35 (the solid fraction of the insertion sphere; 0.3 is capdem's default).
 # 0.3 is formed again rather than taken from paper/sweep/thesis_dry: today's build forms seed 1
-# with 5363 bonds where the committed agglomerate has 5362 (the last bits of the formation
-# moved since, README.md "F9"), so each packing is compared with one formed by the same build.
+# with 5363 bonds where the committed agglomerate, formed by an earlier build, has 5362
+# (README.md, "What ran"), so each packing is compared with one formed by the same build.
 # Writes agglomerates/packing_<P>/dry_seed<N>.agg with the formation's characterisation
 # (porosities, coordination) beside it as .agg.json, and agglomerates/structure.md.
 # Also forms seeds 1–3 with thesis_like.toml (its conventions act in the formation too) into
