@@ -14,12 +14,20 @@ work="${2:-/tmp/capdem_model_form}"
 sweep="$here/../sweep"
 mkdir -p "$work"
 
-dry_agg() { # seed variant
-  case "$2" in
-    f9_packing*) echo "$here/agglomerates/packing_${2#f9_packing}/dry_seed$1.agg" ;;  # form.sh
-    thesis_like_formed) echo "$here/agglomerates/thesis_like/dry_seed$1.agg" ;;        # form.sh
-    *) echo "$sweep/thesis_dry/agglomerates/dry_seed$1.agg" ;;
+# A variant's dry agglomerates (the folder of dry_seed<N>.agg) and its scene: paper/sweep's
+# with scenes/<variant>.toml, except the variants that strike their own formations (form.sh).
+source_of() { # variant
+  case "$1" in
+    f9_packing*) echo "$here/agglomerates/packing_${1#f9_packing} $here/scenes/as_stated.toml" ;;
+    thesis_like_formed) echo "$here/agglomerates/thesis_like $here/thesis_like.toml" ;;
+    thesis_like) echo "$sweep/thesis_dry/agglomerates $here/thesis_like.toml" ;;
+    *) echo "$sweep/thesis_dry/agglomerates $here/scenes/$1.toml" ;;
   esac
+}
+dry_agg() { # seed variant
+  local folder
+  read -r folder _ <<< "$(source_of "$2")"
+  echo "$folder/dry_seed$1.agg"
 }
 wet_agg() { # content seed
   case "$2" in
@@ -67,12 +75,8 @@ one() { # variant case agglomerate velocity
   rm -rf "$out"; mkdir -p "$out" "$keep"
   echo $$ > "$keep/running"
   local start=$SECONDS
-  local scene="$here/scenes/$variant.toml"
-  [ -f "$scene" ] || scene="$here/$variant.toml"   # thesis_like.toml lies beside this script
-  case "$variant" in  # the agglomerate varies, the scene is another's
-    f9_packing*) scene="$here/scenes/as_stated.toml" ;;
-    thesis_like_formed) scene="$here/thesis_like.toml" ;;
-  esac
+  local scene
+  read -r _ scene <<< "$(source_of "$variant")"
   if RAYON_NUM_THREADS=1 "$capdem" impact "$agg" --scene "$scene" \
        --velocity "$vel" --dump-every 0 --checkpoint-every 0 "${extra[@]}" \
        --output "$out" > "$out/stdout.json" 2> "$out/log.txt"; then
@@ -86,5 +90,6 @@ one() { # variant case agglomerate velocity
   rm -f "$keep/running"
 }
 export -f one
-export here work capdem
+export here work capdem sweep
+export -f source_of
 cases | xargs -P "${JOBS:-2}" -L 1 bash -c 'one "$@"' _
