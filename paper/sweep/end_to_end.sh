@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The timed end-to-end run of performance.md §5: the thesis grid (4 liquid contents ×
-# 7 velocities × 4000 particles) for one seed, from formation to Tables 4:1/4:2, with the
-# validated wet settings (implicit CG viscous damping at tolerance 1e-4), one task per core.
+# The timed end-to-end run of performance.md §5 and §8: the thesis grid (4 liquid contents ×
+# 7 velocities × 4000 particles) for one seed or several (SEED: comma separated, `1,2,3` for
+# §8's), from formation to Tables 4:1/4:2, with the validated wet settings (implicit CG viscous
+# damping at tolerance 1e-4), one task per core.
 #   bash paper/sweep/end_to_end.sh DIR [SEED]
 # Writes DIR/run.log (each task's wall time) and DIR/time.txt (/usr/bin/time -v). Not for CI:
-# about half an hour on 2 idle cores.
+# about half an hour a seed on 2 idle cores (§8: 1 h 24 min for three).
 set -euo pipefail
 DIR=${1:?usage: end_to_end.sh DIR [SEED]}
 SEED=${2:-1}
