@@ -402,24 +402,28 @@ impl ImplicitSolver {
                 return None;
             }
             multiply_links(member_mass, links, p, ax);
-            let pap: f64 = (0..n).map(|l| p[l].dot(&ax[l])).sum();
+            let pap: f64 = p.iter().zip(&*ax).map(|(p, ax)| p.dot(ax)).sum();
             if pap <= 0.0 {
                 return None;
             }
             let alpha = rz / pap;
             let (mut rz_next, mut rr_next) = (0.0, 0.0);
-            for l in 0..n {
-                x[l] += alpha * p[l];
-                r[l] -= alpha * ax[l];
-                z[l] = inverse[l] * r[l];
-                rz_next += r[l].dot(&z[l]);
-                rr_next += r[l].norm_squared();
+            // Zipped slices, not indices: no bounds checks, and the compiler keeps the
+            // pointers in registers (the same operations in the same order).
+            let members = x.iter_mut().zip(r.iter_mut()).zip(z.iter_mut());
+            for (((x, r), z), ((p, ax), inverse)) in members.zip(p.iter().zip(&*ax).zip(&*inverse))
+            {
+                *x += alpha * p;
+                *r -= alpha * ax;
+                *z = inverse * *r;
+                rz_next += r.dot(z);
+                rr_next += r.norm_squared();
             }
             let beta = rz_next / rz;
             rz = rz_next;
             rr = rr_next;
-            for l in 0..n {
-                p[l] = z[l] + beta * p[l];
+            for (p, z) in p.iter_mut().zip(&*z) {
+                *p = z + beta * *p;
             }
             iterations += 1;
         }
