@@ -50,7 +50,8 @@ def main():
     ]
     identical = within = within_two = outside = 0
     outside_cells = []
-    for case in sorted(set(timed) & set(committed), key=lambda c: list(committed).index(c)):
+    cases = [c for c in committed if c in timed]  # in the committed file's order
+    for case in cases:
         a, b = committed[case], timed[case]
         key = (a["liquid_content"], a["velocity_m_per_s"])
         cells, all_same = [], True
@@ -72,19 +73,17 @@ def main():
             cells.append(text)
         identical += all_same
         lines.append(f"| {case} | " + " | ".join(cells) + " |")
-    missing = sorted(set(committed) - set(timed))
-    lines += [
-        "",
-        f"{len(set(timed) & set(committed))} cases compared: {identical} identical in every observable; "
+    missing = [c for c in committed if c not in timed]
+    summary = (
+        f"{len(cases)} cases compared: {identical} identical in every observable; "
         f"of the differing values, {within} within the committed seed-to-seed spread and "
         f"{outside} outside it ({within_two} of them within twice the spread; two draws of one "
         f"distribution differ by more than one standard deviation about half the time)."
-        + (f" Missing from the timed grid: {', '.join(missing)}." if missing else ""),
-    ]
-    if outside_cells:
-        lines += ["", "Outside the spread:", ""] + [f"- {c}" for c in outside_cells]
-    (timed_dir / "comparison.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines[lines.index("") + 1 :][-(4 + len(outside_cells)) :]))
+        + (f" Missing from the timed grid: {', '.join(missing)}." if missing else "")
+    )
+    tail = [summary] + (["", "Outside the spread:", ""] + [f"- {c}" for c in outside_cells] if outside_cells else [])
+    (timed_dir / "comparison.md").write_text("\n".join(lines + [""] + tail) + "\n")
+    print("\n".join(tail))
 
 
 if __name__ == "__main__":
