@@ -104,11 +104,14 @@ pub fn neighbour_lists(points: &[Vec3], radius: f64) -> Vec<Vec<u32>> {
         ]
     };
     let cells: Vec<[i64; 3]> = points.iter().map(cell_of).collect();
-    // Points sorted by cell; each cell maps to its range in `order`.
+    // Points sorted by cell; each cell maps to its range in `order`, and `sorted` holds the
+    // positions in that order, so a cell's points are scanned contiguously.
     let mut order: Vec<u32> = (0..points.len() as u32).collect();
     order.sort_unstable_by_key(|&i| (cells[i as usize], i));
+    let sorted: Vec<Vec3> = order.iter().map(|&i| points[i as usize]).collect();
     let mut ranges: HashMap<[i64; 3], (usize, usize), BuildHasherDefault<CellHasher>> =
         HashMap::default();
+    let mut cell_ranges = Vec::new();
     let mut start = 0;
     while start < order.len() {
         let key = cells[order[start] as usize];
@@ -117,33 +120,49 @@ pub fn neighbour_lists(points: &[Vec3], radius: f64) -> Vec<Vec<u32>> {
             end += 1;
         }
         ranges.insert(key, (start, end));
+        cell_ranges.push((start, end));
         start = end;
     }
     let r2 = radius * radius;
-    (0..points.len())
-        .into_par_iter()
-        .map(|i| {
-            let [cx, cy, cz] = cells[i];
-            let mut list = Vec::new();
+    // Cell by cell: its 27 neighbour cells are looked up once for all the points in it.
+    let by_cell: Vec<Vec<Vec<u32>>> = cell_ranges
+        .par_iter()
+        .map(|&(s, e)| {
+            let [cx, cy, cz] = cells[order[s] as usize];
+            let mut around = Vec::with_capacity(27);
             for dx in -1..=1 {
                 for dy in -1..=1 {
                     for dz in -1..=1 {
-                        if let Some(&(s, e)) = ranges.get(&[cx + dx, cy + dy, cz + dz]) {
-                            for &j in &order[s..e] {
-                                if j as usize != i
-                                    && (points[j as usize] - points[i]).norm_squared() <= r2
-                                {
-                                    list.push(j);
-                                }
-                            }
+                        if let Some(&range) = ranges.get(&[cx + dx, cy + dy, cz + dz]) {
+                            around.push(range);
                         }
                     }
                 }
             }
-            list.sort_unstable();
-            list
+            (s..e)
+                .map(|k| {
+                    let centre = sorted[k];
+                    let mut list = Vec::new();
+                    for &(a, b) in &around {
+                        for (m, q) in (a..b).zip(&sorted[a..b]) {
+                            if m != k && (q - centre).norm_squared() <= r2 {
+                                list.push(order[m]);
+                            }
+                        }
+                    }
+                    list.sort_unstable();
+                    list
+                })
+                .collect()
         })
-        .collect()
+        .collect();
+    let mut lists = vec![Vec::new(); points.len()];
+    for (&(s, _), cell) in cell_ranges.iter().zip(by_cell) {
+        for (k, list) in (s..).zip(cell) {
+            lists[order[k] as usize] = list;
+        }
+    }
+    lists
 }
 
 /// Clusters `points` with neighbour radius `radius` \[m\] (≤ counts as a neighbour) and

@@ -315,9 +315,9 @@ impl ImplicitSolver {
     }
 
     /// The iteration of [`Self::apply_iterative`] over the indexed members; the number of
-    /// iterations, `None` on failure. Each iteration is one sweep over the dampers (the
-    /// product) and one fused sweep over the members (update, preconditioner, both dot
-    /// products), summing in member order as a plain loop would.
+    /// iterations, `None` on failure. Each iteration is three sweeps: over the members (the
+    /// new direction and its mass term), over the dampers (the rest of the product and of
+    /// pᵀA p), and over the members again (update, preconditioner, both dot products).
     #[allow(clippy::too_many_arguments)]
     fn conjugate_gradients(
         &self,
@@ -353,20 +353,15 @@ impl ImplicitSolver {
         member_mass.extend(self.members.iter().map(|&q| mass[q as usize]));
         // Block-Jacobi preconditioner: each body's 3×3 diagonal block, then inverted.
         inverse.clear();
-        inverse.extend(
-            member_mass
-                .iter()
-                .map(|&m| nalgebra::Matrix3::identity() * m),
-        );
+        inverse.extend(member_mass.iter().map(|&m| Symmetric3::scalar(m)));
         for d in links.iter() {
-            let nn = d.s * d.normal * d.normal.transpose();
-            inverse[d.i as usize] += nn;
+            inverse[d.i as usize].add_outer(d.s, &d.normal);
             if d.j != u32::MAX {
-                inverse[d.j as usize] += nn;
+                inverse[d.j as usize].add_outer(d.s, &d.normal);
             }
         }
         for block in inverse.iter_mut() {
-            *block = block.cholesky()?.inverse();
+            *block = block.inverse()?;
         }
         b.clear();
         b.extend(self.members.iter().map(|&q| dt * force[q as usize]));
@@ -387,13 +382,16 @@ impl ImplicitSolver {
         r.clear();
         r.extend((0..n).map(|l| b[l] - ax[l]));
         z.clear();
-        z.extend((0..n).map(|l| inverse[l] * r[l]));
+        z.extend((0..n).map(|l| inverse[l].times(&r[l])));
         p.clear();
         p.extend_from_slice(z);
         let mut rz: f64 = (0..n).map(|l| r[l].dot(&z[l])).sum();
         let mut rr: f64 = r.iter().map(|v| v.norm_squared()).sum();
         let threshold = tolerance * b_norm;
         let mut iterations = 0;
+        // β of the last iteration: the next direction p = z + βp is formed in the pass that
+        // multiplies it (None: p is the first direction, z itself).
+        let mut beta = None;
         loop {
             if rr.sqrt() <= threshold {
                 break;
@@ -401,30 +399,45 @@ impl ImplicitSolver {
             if iterations == CG_MAX_ITERATIONS as u64 {
                 return None;
             }
-            multiply_links(member_mass, links, p, ax);
-            let pap: f64 = p.iter().zip(&*ax).map(|(p, ax)| p.dot(ax)).sum();
-            if pap <= 0.0 {
+            // A p and pᵀA p = Σ m|p|² + Σ s (n·Δp)²: one pass over the members, one over
+            // the links (a sum of positive terms, where p·(A p) would cancel).
+            let pap = match beta {
+                None => multiply_links(member_mass, links, p, ax),
+                Some(beta) => {
+                    let mut mass_part = 0.0;
+                    let members = p.iter_mut().zip(&*z).zip(ax.iter_mut().zip(&*member_mass));
+                    for ((p, z), (ax, &m)) in members {
+                        // From a local, not reloaded: a load across the two stores of a Vec3
+                        // (16 + 8 bytes) cannot be forwarded and stalls.
+                        let next = z + beta * *p;
+                        *p = next;
+                        *ax = m * next;
+                        mass_part += m * next.norm_squared();
+                    }
+                    mass_part + scatter_links(links, p, ax)
+                }
+            };
+            if !(pap > 0.0) {
                 return None;
             }
             let alpha = rz / pap;
             let (mut rz_next, mut rr_next) = (0.0, 0.0);
             // Zipped slices, not indices: no bounds checks, and the compiler keeps the
-            // pointers in registers (the same operations in the same order).
+            // pointers in registers.
             let members = x.iter_mut().zip(r.iter_mut()).zip(z.iter_mut());
             for (((x, r), z), ((p, ax), inverse)) in members.zip(p.iter().zip(&*ax).zip(&*inverse))
             {
                 *x += alpha * p;
-                *r -= alpha * ax;
-                *z = inverse * *r;
-                rz_next += r.dot(z);
-                rr_next += r.norm_squared();
+                let residual = *r - alpha * ax;
+                let preconditioned = inverse.times(&residual);
+                *r = residual;
+                *z = preconditioned;
+                rz_next += residual.dot(&preconditioned);
+                rr_next += residual.norm_squared();
             }
-            let beta = rz_next / rz;
+            beta = Some(rz_next / rz);
             rz = rz_next;
             rr = rr_next;
-            for (p, z) in p.iter_mut().zip(&*z) {
-                *p = z + beta * *p;
-            }
             iterations += 1;
         }
         for (l, &q) in self.members.iter().enumerate() {
@@ -434,19 +447,126 @@ impl ImplicitSolver {
     }
 }
 
-/// y = (M + dt C) x over the members, C given as links (local indices, s = dt c).
-fn multiply_links(member_mass: &[f64], links: &[Link], x: &[Vec3], y: &mut [Vec3]) {
+/// y = (M + dt C) x over the members, C given as links (local indices, s = dt c); returns
+/// xᵀ(M + dt C)x.
+fn multiply_links(member_mass: &[f64], links: &[Link], x: &[Vec3], y: &mut [Vec3]) -> f64 {
+    let mut mass_part = 0.0;
     for ((y, x), &m) in y.iter_mut().zip(x).zip(member_mass) {
         *y = m * x;
+        mass_part += m * x.norm_squared();
     }
+    mass_part + scatter_links(links, x, y)
+}
+
+/// y += dt C x over the links; returns xᵀ dt C x = Σ s (n·Δx)². The links come grouped by
+/// their first body (the pair list's order), so that body's x and y stay in registers over
+/// its group; y's sums run in link order as one add per link would.
+fn scatter_links(links: &[Link], x: &[Vec3], y: &mut [Vec3]) -> f64 {
+    let mut quadratic = 0.0;
+    let (mut held, mut x_held, mut y_held) = (u32::MAX, Vec3::zeros(), Vec3::zeros());
     for d in links {
-        let (i, j) = (d.i as usize, d.j as usize);
-        let relative = if d.j == u32::MAX { x[i] } else { x[i] - x[j] };
-        let push = d.s * d.normal.dot(&relative) * d.normal;
-        y[i] += push;
-        if d.j != u32::MAX {
-            y[j] -= push;
+        if d.i != held {
+            if held != u32::MAX {
+                y[held as usize] = y_held;
+            }
+            held = d.i;
+            x_held = x[held as usize];
+            y_held = y[held as usize];
         }
+        let relative = if d.j == u32::MAX {
+            x_held
+        } else {
+            x_held - x[d.j as usize]
+        };
+        let stretch = d.normal.dot(&relative);
+        let push = (d.s * stretch) * d.normal;
+        quadratic += d.s * stretch * stretch;
+        y_held += push;
+        if d.j != u32::MAX {
+            y[d.j as usize] -= push;
+        }
+    }
+    if held != u32::MAX {
+        y[held as usize] = y_held;
+    }
+    quadratic
+}
+
+/// A symmetric 3×3 matrix by its six entries.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Symmetric3 {
+    xx: f64,
+    yy: f64,
+    zz: f64,
+    xy: f64,
+    xz: f64,
+    yz: f64,
+}
+
+impl Symmetric3 {
+    /// m I.
+    fn scalar(m: f64) -> Self {
+        Symmetric3 {
+            xx: m,
+            yy: m,
+            zz: m,
+            ..Default::default()
+        }
+    }
+
+    /// Adds s n nᵀ.
+    fn add_outer(&mut self, s: f64, n: &Vec3) {
+        let sn = s * n;
+        self.xx += sn.x * n.x;
+        self.yy += sn.y * n.y;
+        self.zz += sn.z * n.z;
+        self.xy += sn.x * n.y;
+        self.xz += sn.x * n.z;
+        self.yz += sn.y * n.z;
+    }
+
+    /// The inverse by the adjugate over the determinant (one division); `None` unless
+    /// positive definite (Sylvester's criterion: the leading minors xx, xx yy − xy² and
+    /// the determinant all positive).
+    fn inverse(&self) -> Option<Self> {
+        let Symmetric3 {
+            xx,
+            yy,
+            zz,
+            xy,
+            xz,
+            yz,
+        } = *self;
+        let cofactor = Symmetric3 {
+            xx: yy * zz - yz * yz,
+            yy: xx * zz - xz * xz,
+            zz: xx * yy - xy * xy,
+            xy: xz * yz - xy * zz,
+            xz: xy * yz - xz * yy,
+            yz: xy * xz - xx * yz,
+        };
+        let det = xx * cofactor.xx + xy * cofactor.xy + xz * cofactor.xz;
+        if !(xx > 0.0 && cofactor.zz > 0.0 && det > 0.0) {
+            return None;
+        }
+        let k = 1.0 / det;
+        Some(Symmetric3 {
+            xx: k * cofactor.xx,
+            yy: k * cofactor.yy,
+            zz: k * cofactor.zz,
+            xy: k * cofactor.xy,
+            xz: k * cofactor.xz,
+            yz: k * cofactor.yz,
+        })
+    }
+
+    /// The product with v.
+    fn times(&self, v: &Vec3) -> Vec3 {
+        Vec3::new(
+            self.xx * v.x + self.xy * v.y + self.xz * v.z,
+            self.xy * v.x + self.yy * v.y + self.yz * v.z,
+            self.xz * v.x + self.yz * v.y + self.zz * v.z,
+        )
     }
 }
 
@@ -465,7 +585,7 @@ struct CgBuffers {
     links: Vec<Link>,
     member_mass: Vec<f64>,
     /// Inverse of each member's 3×3 diagonal block of M + dt C.
-    inverse: Vec<nalgebra::Matrix3<f64>>,
+    inverse: Vec<Symmetric3>,
     b: Vec<Vec3>,
     x: Vec<Vec3>,
     ax: Vec<Vec3>,
@@ -500,6 +620,94 @@ mod tests {
         // c dt/m ≫ 1: at most m/dt (the relative velocity is stopped, not reversed).
         assert!((exponential_damping(1e6, m, dt) - m / dt).abs() <= 1e-12 * m / dt);
         assert_eq!(exponential_damping(c, m, 0.0), c);
+    }
+
+    /// The preconditioner's closed-form block inverse against nalgebra's Cholesky inverse,
+    /// on blocks m I + Σ s n nᵀ like a lubricated body's (s/m up to 10³); and the quadratic
+    /// form the product returns against x·(A x).
+    #[test]
+    fn block_inverse_and_quadratic_form() {
+        let normals = [
+            Vec3::new(1.0, 0.2, 0.1).normalize(),
+            Vec3::new(0.3, 1.0, -0.2).normalize(),
+            Vec3::new(-0.4, 0.1, 1.0).normalize(),
+        ];
+        for (m, s) in [(1.0, 0.0), (2.0, 5.0), (0.5, 300.0), (1.0, 1e3)] {
+            let mut block = Symmetric3::scalar(m);
+            let mut dense = nalgebra::Matrix3::identity() * m;
+            for (k, n) in normals.iter().enumerate() {
+                block.add_outer(s * (k + 1) as f64, n);
+                dense += s * (k + 1) as f64 * n * n.transpose();
+            }
+            let expect = dense.cholesky().unwrap().inverse();
+            let inverse = block.inverse().unwrap();
+            let v = Vec3::new(0.7, -1.3, 0.4);
+            // Adjugate over determinant: cancellation of order κ ε (κ ≤ ~10⁴ here).
+            let tolerance = 1e-11 * (expect * v).norm();
+            assert!(
+                (inverse.times(&v) - expect * v).norm() <= tolerance,
+                "m {m} s {s}"
+            );
+        }
+        // Not positive definite: refused (a zero mass; a negative eigenvalue).
+        assert!(Symmetric3::scalar(0.0).inverse().is_none());
+        let mut indefinite = Symmetric3::scalar(1.0);
+        indefinite.add_outer(-2.0, &normals[0]);
+        assert!(indefinite.inverse().is_none());
+
+        let member_mass = [1.0, 2.0, 0.5];
+        let links = [
+            Link {
+                i: 0,
+                j: 1,
+                s: 30.0,
+                normal: normals[0],
+            },
+            Link {
+                i: 0,
+                j: 2,
+                s: 4.0,
+                normal: normals[2],
+            },
+            Link {
+                i: 1,
+                j: 2,
+                s: 7.0,
+                normal: normals[1],
+            },
+            Link {
+                i: 0,
+                j: u32::MAX,
+                s: 11.0,
+                normal: -Vec3::z(),
+            },
+        ];
+        let x = [
+            Vec3::new(1.0, -2.0, 0.5),
+            Vec3::new(0.0, 1.0, 3.0),
+            Vec3::new(-1.0, 0.5, 0.2),
+        ];
+        let mut y = [Vec3::zeros(); 3];
+        let quadratic = multiply_links(&member_mass, &links, &x, &mut y);
+        let direct: f64 = x.iter().zip(&y).map(|(x, y)| x.dot(y)).sum();
+        assert!(
+            (quadratic - direct).abs() <= 1e-12 * direct,
+            "{quadratic} vs {direct}"
+        );
+        // y against the links summed one by one.
+        let mut expect: Vec<Vec3> = x.iter().zip(member_mass).map(|(x, m)| m * x).collect();
+        for d in &links {
+            let (i, j) = (d.i as usize, d.j as usize);
+            let relative = if d.j == u32::MAX { x[i] } else { x[i] - x[j] };
+            let push = d.s * d.normal.dot(&relative) * d.normal;
+            expect[i] += push;
+            if d.j != u32::MAX {
+                expect[j] -= push;
+            }
+        }
+        for (y, e) in y.iter().zip(&expect) {
+            assert!((y - e).norm() <= 1e-12 * e.norm(), "{y} vs {e}");
+        }
     }
 
     /// The sparse solve against a dense Gaussian elimination of the same 3-body system
