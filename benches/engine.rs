@@ -1,6 +1,7 @@
 //! Engine cost: contact-law kernels on a fixed pair sample, the neighbour-list build, and a
 //! full step of a 4000-particle cluster pressed on the wall at 2 m/s (dry JKR, dry Hertz,
-//! the wet law with zero liquid, wet at 1 % liquid). Scenes: `capdem::engine::scenes`
+//! the wet law with zero liquid, wet at 1 % liquid), and a step of a wet impact with the
+//! implicit conjugate gradients. Scenes: `capdem::engine::scenes`
 //! (seeded FCC-lattice cluster with contacts; see its module doc).
 //! Run: `cargo bench --bench engine -- --warm-up-time 1 --measurement-time 5`.
 //! Results and ns per particle-step / per contact: paper/performance.md.
@@ -160,6 +161,28 @@ fn steps(c: &mut Criterion) {
     });
 }
 
+/// A step of the thesis grid's wet impact: the committed 1 % agglomerate of seed 1 at 2 m/s,
+/// the impact step (8.7 ns), the viscous damping by conjugate gradients at 10⁻⁴, stepped
+/// from 5 µs (in the crash) on.
+fn wet_impact(c: &mut Criterion) {
+    let path = "paper/sweep/thesis_wet_iterative/agglomerates/wet0.01_seed1.agg";
+    let agg = capdem::impact::run::load_agglomerate(std::path::Path::new(path)).unwrap();
+    let mut impact = capdem::impact::run::Impact::with_integration(
+        &agg,
+        2.0,
+        None,
+        None,
+        1e-6,
+        ViscousIntegration::ImplicitGlobalIterative,
+    )
+    .unwrap();
+    impact.set_cg_tolerance(1e-4).unwrap();
+    impact.run(None, Some(10), |_| {}).unwrap();
+    c.bench_function("wet_impact4000_cg::step", |b| {
+        b.iter(|| impact.sim.step().unwrap())
+    });
+}
+
 fn kernels(c: &mut Criterion) {
     kernel(c, "hertz_mindlin", HertzLaw::default(), false);
     kernel(c, "jkr_mindlin", DryJkrLaw::default(), false);
@@ -171,5 +194,5 @@ fn kernels(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, kernels, steps);
+criterion_group!(benches, kernels, steps, wet_impact);
 criterion_main!(benches);

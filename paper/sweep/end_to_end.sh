@@ -5,7 +5,7 @@
 # damping at tolerance 1e-4), one task per core.
 #   bash paper/sweep/end_to_end.sh DIR [SEED]
 # Writes DIR/run.log (each task's wall time) and DIR/time.txt (/usr/bin/time -v). Not for CI:
-# about half an hour a seed on 2 idle cores (§8: 1 h 24 min for three).
+# about half an hour a seed on 2 idle cores (§9: 1 h 12 min for three).
 set -euo pipefail
 DIR=${1:?usage: end_to_end.sh DIR [SEED]}
 SEED=${2:-1}

@@ -1,0 +1,89 @@
+//! Which bodies keep a wetting from rest: the simulation `capdem wet` runs (the dry
+//! agglomerate's own scene at the given liquid content), stepped to `t_end`, and every `every`
+//! the three fastest bonded particles by the rest criterion's speed (relative to the rigid-body
+//! motion, `agglomerate::formation::max_speed_of`), each with its bond count and the size of its
+//! bonded component against the largest one's.
+//! Run: `cargo run --release --example rest_outliers -- DRY.agg LIQUID_CONTENT T_END_US EVERY_US`
+//! (paper/performance.md §9: the wetting of seed 2).
+
+use capdem::agglomerate::formation::{bonded, rigid_motion};
+use capdem::agglomerate::wet::wet_simulation_of;
+use capdem::analysis::BondKind;
+use capdem::engine::{ContactId, Simulation};
+use capdem::impact::run::{load_agglomerate_of, scene_of};
+
+/// Size of each particle's bonded component (union-find over the bonds; the wall joins none).
+fn component_sizes(sim: &Simulation) -> Vec<usize> {
+    let n = sim.particles.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for bond in sim.bonds() {
+        if let ContactId::Pair(i, j) = bond.contact {
+            let (a, b) = (root(&mut parent, i as usize), root(&mut parent, j as usize));
+            parent[a] = b;
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
+    let mut size = vec![0; n];
+    for &r in &roots {
+        size[r] += 1;
+    }
+    roots.iter().map(|&r| size[r]).collect()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let usage = "usage: rest_outliers DRY.agg LIQUID_CONTENT T_END_US EVERY_US";
+    let [_, path, liquid, t_end, every] = args.as_slice() else {
+        return Err(usage.into());
+    };
+    let dry = load_agglomerate_of(std::path::Path::new(path), BondKind::Dry)?;
+    let mut scene = scene_of(&dry)?;
+    scene.wetting.liquid_content = Some(liquid.parse()?);
+    let scene = scene.with_geometry_of(&dry.scene()?);
+    let mut sim = wet_simulation_of(&dry, &scene)?;
+    let (t_end, every): (f64, f64) = (t_end.parse::<f64>()? * 1e-6, every.parse::<f64>()? * 1e-6);
+    let steps = (every / sim.time_step()).round().max(1.0) as u64;
+    println!("t_us,rank,particle,speed_m_per_s,bonds,component,largest_component");
+    while sim.time() < t_end {
+        sim.run(steps)?;
+        let p = &sim.particles;
+        let (centre, v, omega) = rigid_motion(p);
+        let counted = bonded(&sim);
+        let mut bonds = vec![0usize; p.len()];
+        for bond in sim.bonds() {
+            match bond.contact {
+                ContactId::Pair(i, j) => {
+                    bonds[i as usize] += 1;
+                    bonds[j as usize] += 1;
+                }
+                ContactId::Wall(i) => bonds[i as usize] += 1,
+            }
+        }
+        let sizes = component_sizes(&sim);
+        let largest = sizes.iter().copied().max().unwrap_or(0);
+        let mut speeds: Vec<(f64, usize)> = (0..p.len())
+            .filter(|&i| counted[i])
+            .map(|i| {
+                let relative = p.velocity[i] - v - omega.cross(&(p.position[i] - centre));
+                (relative.norm(), i)
+            })
+            .collect();
+        speeds.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (rank, &(speed, i)) in speeds.iter().take(3).enumerate() {
+            println!(
+                "{:.2},{rank},{i},{speed:.4e},{},{},{largest}",
+                sim.time() * 1e6,
+                bonds[i],
+                sizes[i]
+            );
+        }
+    }
+    Ok(())
+}
