@@ -8,34 +8,9 @@
 
 use capdem::agglomerate::formation::{bonded, rigid_motion};
 use capdem::agglomerate::wet::wet_simulation_of;
-use capdem::analysis::BondKind;
-use capdem::engine::{ContactId, Simulation};
+use capdem::analysis::{BondKind, bonded_component_sizes};
+use capdem::engine::ContactId;
 use capdem::impact::run::{load_agglomerate_of, scene_of};
-
-/// Size of each particle's bonded component (union-find over the bonds; the wall joins none).
-fn component_sizes(sim: &Simulation) -> Vec<usize> {
-    let n = sim.particles.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    for bond in sim.bonds() {
-        if let ContactId::Pair(i, j) = bond.contact {
-            let (a, b) = (root(&mut parent, i as usize), root(&mut parent, j as usize));
-            parent[a] = b;
-        }
-    }
-    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
-    let mut size = vec![0; n];
-    for &r in &roots {
-        size[r] += 1;
-    }
-    roots.iter().map(|&r| size[r]).collect()
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -56,17 +31,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let p = &sim.particles;
         let (centre, v, omega) = rigid_motion(p);
         let counted = bonded(&sim);
-        let mut bonds = vec![0usize; p.len()];
-        for bond in sim.bonds() {
-            match bond.contact {
-                ContactId::Pair(i, j) => {
-                    bonds[i as usize] += 1;
-                    bonds[j as usize] += 1;
-                }
-                ContactId::Wall(i) => bonds[i as usize] += 1,
-            }
-        }
-        let sizes = component_sizes(&sim);
+        // A wetting has no wall: every bond is a pair's.
+        let bonds = sim.coordination_numbers();
+        let pairs: Vec<(u32, u32)> = sim
+            .bonds()
+            .iter()
+            .filter_map(|b| match b.contact {
+                ContactId::Pair(i, j) => Some((i, j)),
+                ContactId::Wall(_) => None,
+            })
+            .collect();
+        let sizes = bonded_component_sizes(p.len(), &pairs);
         let largest = sizes.iter().copied().max().unwrap_or(0);
         let mut speeds: Vec<(f64, usize)> = (0..p.len())
             .filter(|&i| counted[i])

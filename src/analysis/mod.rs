@@ -330,6 +330,16 @@ pub struct BondStats {
 /// separation: a fragment counts as soon as its last bond breaks, while it still drifts within
 /// ε of the residual (0 for no particles).
 pub fn detached_particles(count: usize, bonds: &[(u32, u32)]) -> usize {
+    let largest = bonded_component_sizes(count, bonds)
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+    count - largest
+}
+
+/// The size of each particle's connected component of the bond graph (1 for a particle with
+/// no bond).
+pub fn bonded_component_sizes(count: usize, bonds: &[(u32, u32)]) -> Vec<usize> {
     // Union–find with path halving and union by size.
     let mut parent: Vec<usize> = (0..count).collect();
     let mut size = vec![1usize; count];
@@ -348,12 +358,7 @@ pub fn detached_particles(count: usize, bonds: &[(u32, u32)]) -> usize {
             size[big] += size[small];
         }
     }
-    let largest = (0..count)
-        .filter(|&i| parent[i] == i)
-        .map(|i| size[i])
-        .max()
-        .unwrap_or(0);
-    count - largest
+    (0..count).map(|i| size[root(&mut parent, i)]).collect()
 }
 
 /// Eqs 63, 64 from normalised (sorted, unique) bond lists.
@@ -578,13 +583,14 @@ pub fn analyse(
 
 #[cfg(test)]
 mod tests {
-    use super::detached_particles;
+    use super::{bonded_component_sizes, detached_particles};
 
     #[test]
     fn detached_counts_everything_outside_the_largest_bond_component() {
         // Components {0,1,2,3}, {4,5}, {6}: the largest holds 4 of 7.
         let bonds = [(0, 1), (1, 2), (3, 2), (4, 5)];
         assert_eq!(detached_particles(7, &bonds), 3);
+        assert_eq!(bonded_component_sizes(7, &bonds), [4, 4, 4, 4, 2, 2, 1]);
         // One more bond joins {4,5} to the largest: only 6 is left.
         assert_eq!(
             detached_particles(7, &[(0, 1), (1, 2), (3, 2), (4, 5), (5, 0)]),

@@ -355,9 +355,10 @@ impl ImplicitSolver {
         inverse.clear();
         inverse.extend(member_mass.iter().map(|&m| Symmetric3::scalar(m)));
         for d in links.iter() {
-            inverse[d.i as usize].add_outer(d.s, &d.normal);
+            let block = Symmetric3::outer(d.s, &d.normal);
+            inverse[d.i as usize].add(&block);
             if d.j != u32::MAX {
-                inverse[d.j as usize].add_outer(d.s, &d.normal);
+                inverse[d.j as usize].add(&block);
             }
         }
         for block in inverse.iter_mut() {
@@ -514,15 +515,27 @@ impl Symmetric3 {
         }
     }
 
-    /// Adds s n nᵀ.
-    fn add_outer(&mut self, s: f64, n: &Vec3) {
+    /// s n nᵀ.
+    fn outer(s: f64, n: &Vec3) -> Self {
         let sn = s * n;
-        self.xx += sn.x * n.x;
-        self.yy += sn.y * n.y;
-        self.zz += sn.z * n.z;
-        self.xy += sn.x * n.y;
-        self.xz += sn.x * n.z;
-        self.yz += sn.y * n.z;
+        Symmetric3 {
+            xx: sn.x * n.x,
+            yy: sn.y * n.y,
+            zz: sn.z * n.z,
+            xy: sn.x * n.y,
+            xz: sn.x * n.z,
+            yz: sn.y * n.z,
+        }
+    }
+
+    /// Adds `other`, entry by entry.
+    fn add(&mut self, other: &Self) {
+        self.xx += other.xx;
+        self.yy += other.yy;
+        self.zz += other.zz;
+        self.xy += other.xy;
+        self.xz += other.xz;
+        self.yz += other.yz;
     }
 
     /// The inverse by the adjugate over the determinant (one division); `None` unless
@@ -622,6 +635,38 @@ mod tests {
         assert_eq!(exponential_damping(c, m, 0.0), c);
     }
 
+    /// A chain wall–0–1–2 with oblique normals: masses, dampers, forces and dt.
+    fn chain() -> ([f64; 3], [Damper; 3], [Vec3; 3], f64) {
+        let n01 = Vec3::new(1.0, 0.2, 0.1).normalize();
+        let n12 = Vec3::new(0.3, 1.0, -0.2).normalize();
+        let dampers = [
+            Damper {
+                i: 0,
+                j: Some(1),
+                c: 30.0,
+                normal: n01,
+            },
+            Damper {
+                i: 1,
+                j: Some(2),
+                c: 7.0,
+                normal: n12,
+            },
+            Damper {
+                i: 0,
+                j: None,
+                c: 11.0,
+                normal: -Vec3::z(),
+            },
+        ];
+        let force = [
+            Vec3::new(1.0, -2.0, 0.5),
+            Vec3::new(0.0, 1.0, 3.0),
+            Vec3::new(-1.0, 0.5, 0.2),
+        ];
+        ([1.0, 2.0, 0.5], dampers, force, 0.3)
+    }
+
     /// The preconditioner's closed-form block inverse against nalgebra's Cholesky inverse,
     /// on blocks m I + Σ s n nᵀ like a lubricated body's (s/m up to 10³); and the quadratic
     /// form the product returns against x·(A x).
@@ -636,7 +681,7 @@ mod tests {
             let mut block = Symmetric3::scalar(m);
             let mut dense = nalgebra::Matrix3::identity() * m;
             for (k, n) in normals.iter().enumerate() {
-                block.add_outer(s * (k + 1) as f64, n);
+                block.add(&Symmetric3::outer(s * (k + 1) as f64, n));
                 dense += s * (k + 1) as f64 * n * n.transpose();
             }
             let expect = dense.cholesky().unwrap().inverse();
@@ -652,41 +697,19 @@ mod tests {
         // Not positive definite: refused (a zero mass; a negative eigenvalue).
         assert!(Symmetric3::scalar(0.0).inverse().is_none());
         let mut indefinite = Symmetric3::scalar(1.0);
-        indefinite.add_outer(-2.0, &normals[0]);
+        indefinite.add(&Symmetric3::outer(-2.0, &normals[0]));
         assert!(indefinite.inverse().is_none());
 
-        let member_mass = [1.0, 2.0, 0.5];
-        let links = [
-            Link {
-                i: 0,
-                j: 1,
-                s: 30.0,
-                normal: normals[0],
-            },
-            Link {
-                i: 0,
-                j: 2,
-                s: 4.0,
-                normal: normals[2],
-            },
-            Link {
-                i: 1,
-                j: 2,
-                s: 7.0,
-                normal: normals[1],
-            },
-            Link {
-                i: 0,
-                j: u32::MAX,
-                s: 11.0,
-                normal: -Vec3::z(),
-            },
-        ];
-        let x = [
-            Vec3::new(1.0, -2.0, 0.5),
-            Vec3::new(0.0, 1.0, 3.0),
-            Vec3::new(-1.0, 0.5, 0.2),
-        ];
+        // The chain of `implicit_solve_matches_dense` as links (its members are numbered as its
+        // bodies); body 0's links are not adjacent (0–1, 1–2, 0–wall), which the product's
+        // per-body run must handle.
+        let (member_mass, dampers, x, dt) = chain();
+        let links = dampers.map(|d| Link {
+            i: d.i,
+            j: d.j.unwrap_or(u32::MAX),
+            s: dt * d.c,
+            normal: d.normal,
+        });
         let mut y = [Vec3::zeros(); 3];
         let quadratic = multiply_links(&member_mass, &links, &x, &mut y);
         let direct: f64 = x.iter().zip(&y).map(|(x, y)| x.dot(y)).sum();
@@ -714,35 +737,7 @@ mod tests {
     /// (a chain wall–0–1–2 with oblique normals), to round-off.
     #[test]
     fn implicit_solve_matches_dense() {
-        let mass = [1.0, 2.0, 0.5];
-        let n01 = Vec3::new(1.0, 0.2, 0.1).normalize();
-        let n12 = Vec3::new(0.3, 1.0, -0.2).normalize();
-        let dampers = [
-            Damper {
-                i: 0,
-                j: Some(1),
-                c: 30.0,
-                normal: n01,
-            },
-            Damper {
-                i: 1,
-                j: Some(2),
-                c: 7.0,
-                normal: n12,
-            },
-            Damper {
-                i: 0,
-                j: None,
-                c: 11.0,
-                normal: -Vec3::z(),
-            },
-        ];
-        let force0 = [
-            Vec3::new(1.0, -2.0, 0.5),
-            Vec3::new(0.0, 1.0, 3.0),
-            Vec3::new(-1.0, 0.5, 0.2),
-        ];
-        let dt = 0.3;
+        let (mass, dampers, force0, dt) = chain();
         let mut a = nalgebra::DMatrix::<f64>::zeros(9, 9);
         for (p, m) in mass.iter().enumerate() {
             for k in 0..3 {
