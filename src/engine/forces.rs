@@ -47,6 +47,10 @@ impl Simulation {
     /// 3. accumulation into the particles in (i, j) order, then the wall contacts (in
     ///    parallel, each particle gathers its own pairs in that order: [`Incidence`]).
     ///
+    /// On one thread the three are one loop over the pairs (a pair's force reads only its
+    /// own bridge, so its life cycle can run just before it), then the wall's life cycle
+    /// and contacts: the same events in the same order.
+    ///
     /// The result is the same bit for bit whatever the thread count.
     fn accumulate<L: PairLaw>(&mut self, law: &L, dt: f64) {
         use rayon::prelude::*;
@@ -104,9 +108,13 @@ impl Simulation {
         };
         let wall = config.wall;
 
+        let exponential = integration == ViscousIntegration::ExponentialPerContact;
+        // One thread without the per-contact exponential update: the pair loop below runs
+        // each pair's life cycle just before its force (the same order of events).
+        let fused = !parallel && !exponential;
         // 1. Bridge life cycle. In parallel, the pairs with an event (formation, rupture)
         //    are found first; `update_bridge` is a no-op on the others.
-        if L::WET {
+        if L::WET && !fused {
             bridge_events.clear();
             if parallel {
                 bridge_events.par_extend(
@@ -124,70 +132,20 @@ impl Simulation {
             }
             let mut update_pair = |k: usize| {
                 let (i, j) = neighbors.pairs[k];
-                let (i, j) = (i as usize, j as usize);
-                let history = &mut pair_history[k];
-                // Most pairs have no event: skip building their kinematics.
-                if !law.bridge_pending(bodies.gap(i, j), history) {
-                    return;
-                }
-                if let Some(c) = bodies.pair(i, j, history.bridge.is_none(), dt) {
-                    let mut account = LiquidAccount {
-                        free: liquid,
-                        share: bridge_share,
-                        i,
-                        j: Some(j),
-                    };
-                    law.update_bridge(
-                        &c.kin,
-                        bodies.material_of(i, Some(j)),
-                        history,
-                        &mut account,
-                    );
-                }
+                let account = (&mut **liquid, &**bridge_share);
+                bodies.life_cycle(
+                    law,
+                    i as usize,
+                    j as usize,
+                    &mut pair_history[k],
+                    account,
+                    dt,
+                );
             };
             if parallel {
                 bridge_events.iter().for_each(|&k| update_pair(k as usize));
             } else {
                 (0..neighbors.pairs.len()).for_each(update_pair);
-            }
-            if let Some(w) = &wall {
-                if parallel {
-                    bridge_events.clear();
-                    bridge_events.par_extend(
-                        wall_history
-                            .par_iter()
-                            .enumerate()
-                            .with_min_len(PARALLEL_CHUNK)
-                            .filter(|&(i, history)| {
-                                bodies
-                                    .wall(i, w, history.bridge.is_none(), dt)
-                                    .is_some_and(|c| law.bridge_pending(c.kin.gap(), history))
-                            })
-                            .map(|(i, _)| i as u32),
-                    );
-                }
-                let mut update_wall = |i: usize| {
-                    let history = &mut wall_history[i];
-                    if let Some(c) = bodies.wall(i, w, history.bridge.is_none(), dt) {
-                        let mut account = LiquidAccount {
-                            free: liquid,
-                            share: bridge_share,
-                            i,
-                            j: None,
-                        };
-                        law.update_bridge(
-                            &c.kin,
-                            bodies.material_of(i, None),
-                            history,
-                            &mut account,
-                        );
-                    }
-                };
-                if parallel {
-                    bridge_events.iter().for_each(|&i| update_wall(i as usize));
-                } else {
-                    (0..n).for_each(update_wall);
-                }
             }
         }
 
@@ -226,27 +184,6 @@ impl Simulation {
             normal_velocity: c.kin.normal_velocity(),
             tangential_velocity: c.kin.tangential_velocity(),
         };
-        // Wall contacts, each touching only its own history (kept in particle order;
-        // accumulated after the pairs).
-        wall_results.clear();
-        if let Some(w) = &wall {
-            let contact = |(i, history): (usize, &mut ContactHistory)| {
-                let (c, f) = bodies.wall_force(law, i, w, history, dt)?;
-                Some((i as u32, result_of(c, f)))
-            };
-            if parallel {
-                wall_results.par_extend(
-                    wall_history
-                        .par_iter_mut()
-                        .enumerate()
-                        .with_min_len(PARALLEL_CHUNK)
-                        .filter_map(contact),
-                );
-            } else {
-                wall_results.extend(wall_history.iter_mut().enumerate().filter_map(contact));
-            }
-        }
-        let exponential = integration == ViscousIntegration::ExponentialPerContact;
         let implicit_on = integration.is_implicit();
         // 2. Pair forces, each pair touching only its own history.
         let compute = |i: usize, j: usize, history: &mut ContactHistory| -> Option<PairResult> {
@@ -341,13 +278,17 @@ impl Simulation {
                     }
                 });
         }
-        if !gathered && !parallel && !exponential {
-            // Sequential: accumulate each pair as soon as it is computed (same order, same
-            // bits as the buffered path, without the buffer's memory traffic). `apply`'s
-            // steps in its order, without it: handing each result to it through memory
-            // stalled on the stores just made (store forwarding; 0.80× the step).
+        if fused {
+            // Sequential: each pair's life cycle, then its force, accumulated as soon as it
+            // is computed (same order, same bits as the buffered path, without the buffer's
+            // memory traffic, and without a second pass over the pairs for their events).
+            // `apply`'s steps in its order, without it: handing each result to it through
+            // memory stalled on the stores just made (store forwarding; 0.80× the step).
             for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
                 let (i, j) = (i as usize, j as usize);
+                if L::WET {
+                    bodies.life_cycle(law, i, j, history, (&mut **liquid, &**bridge_share), dt);
+                }
                 let Some((c, pf)) = bodies.pair_force(law, i, j, history, dt) else {
                     continue;
                 };
@@ -362,6 +303,69 @@ impl Simulation {
                 let levers = (c.lever_i, c.lever_j);
                 add_contact(force, torque, (i, Some(j)), &c.kin.normal, levers, &pf);
                 add_stable(&mut stable, &pf, c.kin.reduced_mass);
+            }
+        }
+        // The wall's life cycle after every pair's (liquid moves between bodies in that
+        // order), then its contacts.
+        if L::WET {
+            if let Some(w) = &wall {
+                if parallel {
+                    bridge_events.clear();
+                    bridge_events.par_extend(
+                        wall_history
+                            .par_iter()
+                            .enumerate()
+                            .with_min_len(PARALLEL_CHUNK)
+                            .filter(|&(i, history)| {
+                                bodies
+                                    .wall(i, w, history.bridge.is_none(), dt)
+                                    .is_some_and(|c| law.bridge_pending(c.kin.gap(), history))
+                            })
+                            .map(|(i, _)| i as u32),
+                    );
+                }
+                let mut update_wall = |i: usize| {
+                    let history = &mut wall_history[i];
+                    if let Some(c) = bodies.wall(i, w, history.bridge.is_none(), dt) {
+                        let mut account = LiquidAccount {
+                            free: liquid,
+                            share: bridge_share,
+                            i,
+                            j: None,
+                        };
+                        law.update_bridge(
+                            &c.kin,
+                            bodies.material_of(i, None),
+                            history,
+                            &mut account,
+                        );
+                    }
+                };
+                if parallel {
+                    bridge_events.iter().for_each(|&i| update_wall(i as usize));
+                } else {
+                    (0..n).for_each(update_wall);
+                }
+            }
+        }
+        // Wall contacts, each touching only its own history (kept in particle order;
+        // accumulated after the pairs).
+        wall_results.clear();
+        if let Some(w) = &wall {
+            let contact = |(i, history): (usize, &mut ContactHistory)| {
+                let (c, f) = bodies.wall_force(law, i, w, history, dt)?;
+                Some((i as u32, result_of(c, f)))
+            };
+            if parallel {
+                wall_results.par_extend(
+                    wall_history
+                        .par_iter_mut()
+                        .enumerate()
+                        .with_min_len(PARALLEL_CHUNK)
+                        .filter_map(contact),
+                );
+            } else {
+                wall_results.extend(wall_history.iter_mut().enumerate().filter_map(contact));
             }
         }
         // One contact (j = None: the wall) at a time.
@@ -622,6 +626,33 @@ impl Bodies<'_> {
         let c = self.pair(i, j, history.is_idle(), dt)?;
         let f = law.pair(&c.kin, self.material_of(i, Some(j)), self.liquid, history);
         Some((c, f))
+    }
+
+    /// The bridge life cycle of pair (i, j) (formation, rupture) with the free liquid and
+    /// each body's share; a no-op on a pair without an event, the most of them, whose
+    /// kinematics are then not built.
+    #[inline(always)]
+    fn life_cycle<L: PairLaw>(
+        &self,
+        law: &L,
+        i: usize,
+        j: usize,
+        history: &mut ContactHistory,
+        (free, share): (&mut [f64], &[f64]),
+        dt: f64,
+    ) {
+        if !law.bridge_pending(self.gap(i, j), history) {
+            return;
+        }
+        if let Some(c) = self.pair(i, j, history.bridge.is_none(), dt) {
+            let mut account = LiquidAccount {
+                free,
+                share,
+                i,
+                j: Some(j),
+            };
+            law.update_bridge(&c.kin, self.material_of(i, Some(j)), history, &mut account);
+        }
     }
 
     /// The wall contact of particle i and its force under `law` (`None` while idle and apart).
