@@ -79,6 +79,7 @@ impl Simulation {
             dampers,
             previous_force,
             cg_tolerance,
+            pair_reduced,
             ..
         } = self;
         let integration = *viscous_integration;
@@ -105,6 +106,7 @@ impl Simulation {
             material,
             table,
             liquid: &liquid_params,
+            reduced: pair_reduced,
         };
         let wall = config.wall;
 
@@ -135,6 +137,7 @@ impl Simulation {
                 let account = (&mut **liquid, &**bridge_share);
                 bodies.life_cycle(
                     law,
+                    k,
                     i as usize,
                     j as usize,
                     &mut pair_history[k],
@@ -186,16 +189,13 @@ impl Simulation {
         };
         let implicit_on = integration.is_implicit();
         // 2. Pair forces, each pair touching only its own history.
-        let compute = |i: usize, j: usize, history: &mut ContactHistory| -> Option<PairResult> {
-            bodies
-                .pair_force(law, i, j, history, dt)
-                .map(|(c, f)| result_of(c, f))
-        };
-        let fill = |((&(i, j), history), out): (
-            (&(u32, u32), &mut ContactHistory),
-            &mut Option<PairResult>,
+        let fill = |(k, ((&(i, j), history), out)): (
+            usize,
+            ((&(u32, u32), &mut ContactHistory), &mut Option<PairResult>),
         )| {
-            *out = compute(i as usize, j as usize, history);
+            *out = bodies
+                .pair_force(law, k, i as usize, j as usize, history, dt)
+                .map(|(c, f)| result_of(c, f));
         };
         // 3. Accumulation, always in the fixed order: each particle's pairs in (i, j) order,
         //    then its wall contact.
@@ -223,10 +223,11 @@ impl Simulation {
                 .par_iter()
                 .zip(pair_history.par_iter_mut())
                 .zip(pair_sums.par_iter_mut())
+                .enumerate()
                 .with_min_len(PARALLEL_CHUNK)
-                .filter_map(|((&(i, j), history), out)| {
+                .filter_map(|(k, ((&(i, j), history), out))| {
                     let (i, j) = (i as usize, j as usize);
-                    let (c, pf) = bodies.pair_force(law, i, j, history, dt)?;
+                    let (c, pf) = bodies.pair_force(law, k, i, j, history, dt)?;
                     let lever = c.kin.normal.cross(&pf.tangential);
                     *out = Some(PairSum {
                         force: pf.force,
@@ -284,12 +285,14 @@ impl Simulation {
             // memory traffic, and without a second pass over the pairs for their events).
             // `apply`'s steps in its order, without it: handing each result to it through
             // memory stalled on the stores just made (store forwarding; 0.80× the step).
-            for (&(i, j), history) in neighbors.pairs.iter().zip(pair_history.iter_mut()) {
+            let pairs = neighbors.pairs.iter().zip(pair_history.iter_mut());
+            for (k, (&(i, j), history)) in pairs.enumerate() {
                 let (i, j) = (i as usize, j as usize);
                 if L::WET {
-                    bodies.life_cycle(law, i, j, history, (&mut **liquid, &**bridge_share), dt);
+                    let account = (&mut **liquid, &**bridge_share);
+                    bodies.life_cycle(law, k, i, j, history, account, dt);
                 }
-                let Some((c, pf)) = bodies.pair_force(law, i, j, history, dt) else {
+                let Some((c, pf)) = bodies.pair_force(law, k, i, j, history, dt) else {
                     continue;
                 };
                 if implicit_on && pf.viscous_normal > 0.0 {
@@ -408,6 +411,7 @@ impl Simulation {
                     .par_iter()
                     .zip(pair_history.par_iter_mut())
                     .zip(pair_results.par_iter_mut())
+                    .enumerate()
                     .for_each(fill);
             } else {
                 neighbors
@@ -415,6 +419,7 @@ impl Simulation {
                     .iter()
                     .zip(pair_history.iter_mut())
                     .zip(pair_results.iter_mut())
+                    .enumerate()
                     .for_each(fill);
             }
             // Lubricated contacts per particle z_i, and the Gershgorin load of the effective
@@ -588,6 +593,14 @@ impl Incidence {
     }
 }
 
+/// R* and m* of a candidate pair \[m, kg\] (`material::reduced_radius`/`reduced_mass`, the
+/// same bits), formed when the neighbour list is built instead of at every step.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Reduced {
+    pub radius: f64,
+    pub mass: f64,
+}
+
 /// Read-only particle arrays and pair materials for building contacts and their forces.
 struct Bodies<'a> {
     position: &'a [Vec3],
@@ -598,6 +611,8 @@ struct Bodies<'a> {
     material: &'a [u16],
     table: &'a PairTable,
     liquid: &'a Liquid,
+    /// R* and m* of each candidate pair, in the pair list's order.
+    reduced: &'a [Reduced],
 }
 
 impl Bodies<'_> {
@@ -618,12 +633,13 @@ impl Bodies<'_> {
     fn pair_force<L: PairLaw>(
         &self,
         law: &L,
+        k: usize,
         i: usize,
         j: usize,
         history: &mut ContactHistory,
         dt: f64,
     ) -> Option<(ContactGeometry, PairForce)> {
-        let c = self.pair(i, j, history.is_idle(), dt)?;
+        let c = self.pair(k, i, j, history.is_idle(), dt)?;
         let f = law.pair(&c.kin, self.material_of(i, Some(j)), self.liquid, history);
         Some((c, f))
     }
@@ -635,6 +651,7 @@ impl Bodies<'_> {
     fn life_cycle<L: PairLaw>(
         &self,
         law: &L,
+        k: usize,
         i: usize,
         j: usize,
         history: &mut ContactHistory,
@@ -644,7 +661,7 @@ impl Bodies<'_> {
         if !law.bridge_pending(self.gap(i, j), history) {
             return;
         }
-        if let Some(c) = self.pair(i, j, history.bridge.is_none(), dt) {
+        if let Some(c) = self.pair(k, i, j, history.bridge.is_none(), dt) {
             let mut account = LiquidAccount {
                 free,
                 share,
@@ -682,7 +699,7 @@ impl Bodies<'_> {
     /// Contact of particles i and j; `None` when `idle` and the surfaces are apart. Lever arms
     /// r − δ/2 put the contact point mid-overlap, so a rigid rotation gives v_rel = 0.
     #[inline(always)]
-    fn pair(&self, i: usize, j: usize, idle: bool, dt: f64) -> Option<ContactGeometry> {
+    fn pair(&self, k: usize, i: usize, j: usize, idle: bool, dt: f64) -> Option<ContactGeometry> {
         let d = self.position[j] - self.position[i];
         let touch = self.radius[i] + self.radius[j];
         // Cheap reject of idle pairs clearly apart (margin covers the rounding of √).
@@ -705,8 +722,8 @@ impl Bodies<'_> {
                 relative_velocity: self.velocity[i] - self.velocity[j]
                     + (lever_i * w[i] + lever_j * w[j]).cross(&normal),
                 relative_angular_velocity: w[i] - w[j],
-                reduced_radius: reduced_radius(self.radius[i], Some(self.radius[j])),
-                reduced_mass: reduced_mass(self.mass[i], Some(self.mass[j])),
+                reduced_radius: self.reduced[k].radius,
+                reduced_mass: self.reduced[k].mass,
                 radius_i: self.radius[i],
                 radius_j: Some(self.radius[j]),
                 dt,
@@ -762,12 +779,51 @@ mod tests {
     use super::*;
     use crate::engine::tests::cloud;
 
+    /// Each candidate pair's R* and m*, formed at the rebuild, are the per-step formulas' bits,
+    /// and a rebuild asked for after a radius and a mass change by hand forms them again.
+    #[test]
+    fn reduced_radius_and_mass_follow_the_pair_list() {
+        let mut sim = cloud(LawKind::WetHertzBridge);
+        let check = |sim: &Simulation| {
+            let p = &sim.particles;
+            assert_eq!(sim.pair_reduced.len(), sim.neighbors.pairs.len());
+            assert!(!sim.pair_reduced.is_empty());
+            for (&(i, j), r) in sim.neighbors.pairs.iter().zip(&sim.pair_reduced) {
+                let (i, j) = (i as usize, j as usize);
+                let radius = reduced_radius(p.radius[i], Some(p.radius[j]));
+                assert_eq!(r.radius.to_bits(), radius.to_bits(), "{i} {j}");
+                assert_eq!(
+                    r.mass.to_bits(),
+                    reduced_mass(p.mass[i], Some(p.mass[j])).to_bits()
+                );
+            }
+        };
+        sim.evaluate_forces(false);
+        check(&sim);
+        sim.particles.radius[0] *= 1.01;
+        sim.particles.mass[0] *= 1.03;
+        sim.invalidate_neighbors();
+        sim.evaluate_forces(false);
+        check(&sim);
+    }
+
     /// The bridge pass skips pairs by `Bodies::gap`; it must be the kinematics' gap bit for
     /// bit, or an event could be missed or delayed.
     #[test]
     fn gap_is_the_pair_kinematics_gap() {
         let sim = cloud(LawKind::WetHertzBridge);
         let p = &sim.particles;
+        let n = p.len();
+        let all: Vec<(usize, usize)> = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .collect();
+        let reduced: Vec<Reduced> = all
+            .iter()
+            .map(|&(i, j)| Reduced {
+                radius: reduced_radius(p.radius[i], Some(p.radius[j])),
+                mass: reduced_mass(p.mass[i], Some(p.mass[j])),
+            })
+            .collect();
         let bodies = Bodies {
             position: &p.position,
             velocity: &p.velocity,
@@ -777,12 +833,11 @@ mod tests {
             material: &p.material,
             table: &sim.table,
             liquid: &sim.config.materials.liquid,
+            reduced: &reduced,
         };
-        for i in 0..p.len() {
-            for j in i + 1..p.len() {
-                let c = bodies.pair(i, j, false, 1e-10).unwrap();
-                assert_eq!(bodies.gap(i, j).to_bits(), c.kin.gap().to_bits(), "{i} {j}");
-            }
+        for (k, &(i, j)) in all.iter().enumerate() {
+            let c = bodies.pair(k, i, j, false, 1e-10).unwrap();
+            assert_eq!(bodies.gap(i, j).to_bits(), c.kin.gap().to_bits(), "{i} {j}");
         }
     }
 }

@@ -36,7 +36,7 @@ mod types;
 pub mod viscous;
 
 pub use forces::PARALLEL_MIN_PAIRS;
-use forces::{Incidence, PARALLEL_CHUNK, PairResult, PairSum};
+use forces::{Incidence, PARALLEL_CHUNK, PairResult, PairSum, Reduced};
 use stability::particle_fine;
 pub use types::*;
 
@@ -61,7 +61,7 @@ use thiserror::Error;
 pub struct Simulation {
     /// The particles. After changing positions or velocities by hand, call
     /// [`Simulation::evaluate_forces`] (with `false`) before stepping again; after changing
-    /// radii or free liquid, call [`Simulation::invalidate_neighbors`] first.
+    /// radii, masses or free liquid, call [`Simulation::invalidate_neighbors`] first.
     pub particles: Particles,
     config: SimConfig,
     table: PairTable,
@@ -70,6 +70,8 @@ pub struct Simulation {
     neighbors: NeighborList,
     /// History of `neighbors.pairs[k]`, same index.
     pair_history: Vec<ContactHistory>,
+    /// R* and m* of `neighbors.pairs[k]`, same index (formed at each rebuild, not per step).
+    pair_reduced: Vec<Reduced>,
     /// Force pass results of `neighbors.pairs[k]` (a reused buffer).
     pair_results: Vec<Option<PairResult>>,
     /// The parallel accumulation's per-pair sums (a reused buffer).
@@ -143,6 +145,7 @@ impl Simulation {
             steps: 0,
             neighbors: NeighborList::default(),
             pair_history: Vec::new(),
+            pair_reduced: Vec::new(),
             pair_results: Vec::new(),
             pair_sums: Vec::new(),
             incidence: Incidence::default(),
@@ -297,7 +300,7 @@ impl Simulation {
     }
 
     /// Forces a neighbour-list rebuild, with a fresh interaction range, at the next force
-    /// evaluation: call it after changing radii or free liquid by hand.
+    /// evaluation: call it after changing radii, masses or free liquid by hand.
     pub fn invalidate_neighbors(&mut self) {
         self.range_stale = true;
     }

@@ -89,6 +89,16 @@ impl Simulation {
             range,
             skin,
         );
+        let (radius, mass) = (&self.particles.radius, &self.particles.mass);
+        self.pair_reduced.clear();
+        self.pair_reduced
+            .extend(self.neighbors.pairs.iter().map(|&(i, j)| {
+                let (i, j) = (i as usize, j as usize);
+                Reduced {
+                    radius: reduced_radius(radius[i], Some(radius[j])),
+                    mass: reduced_mass(mass[i], Some(mass[j])),
+                }
+            }));
         // Carry history over: both lists are sorted by (i, j).
         self.pair_history = vec![ContactHistory::default(); self.neighbors.pairs.len()];
         let mut k = 0;
