@@ -290,8 +290,8 @@ pub fn fragment_stats(c: &Clustering, min_points: usize) -> FragmentStats {
     let singles = c
         .label
         .iter()
-        .zip(&c.neighbour_count)
-        .filter(|&(&l, &nc)| l == 0 && nc == 0)
+        .zip(&c.isolated)
+        .filter(|&(&l, &isolated)| l == 0 && isolated)
         .count();
     FragmentStats {
         particles,
