@@ -23,7 +23,7 @@
 //! enough, and joins neighbouring cells at their first core pair within ε; empty space costs
 //! nothing, however far fragments fly. [`neighbour_lists`] (a hashed grid of side ε, parallel)
 //! serves the textbook expansion that it is tested against, and points spread over more than
-//! 2²¹ of its cells on an axis (84 m at the thesis's ε).
+//! 2²¹ cells of side ε/√3 on an axis (85 m at the thesis's ε).
 
 use crate::state::Vec3;
 use rayon::prelude::*;
