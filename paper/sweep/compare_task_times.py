@@ -3,7 +3,10 @@
 (performance.md §8-§10): the wall time of each part (formations, wettings, dry and wet
 impacts) summed, and the median of the task-by-task ratios new/old.
 
-    python3 paper/sweep/compare_task_times.py NEW_DIR OLD_DIR
+    python3 paper/sweep/compare_task_times.py NEW_DIR OLD_DIR [--subset]
+
+With --subset, NEW_DIR may hold only some of OLD_DIR's tasks (one seed of a 3-seed grid, say):
+those are compared, and the table counts them.
 """
 import re
 import statistics
@@ -28,9 +31,16 @@ def tasks(directory):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = [a for a in sys.argv[1:] if a != "--subset"]
+    subset = len(args) < len(sys.argv) - 1
+    if len(args) != 2:
         sys.exit(__doc__)
-    new, old = tasks(sys.argv[1]), tasks(sys.argv[2])
+    new, old = tasks(args[0]), tasks(args[1])
+    if subset:
+        extra = sorted(set(new) - set(old))
+        if extra:
+            sys.exit(f"tasks of {args[0]} missing from {args[1]}: {extra}")
+        old = {k: v for k, v in old.items() if k in new}
     missing = sorted(set(old) ^ set(new))
     if missing:
         sys.exit(f"the two grids have different tasks: {missing}")
