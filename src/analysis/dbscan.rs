@@ -54,6 +54,9 @@ impl Hasher for CellHasher {
     }
 }
 
+/// The raw cluster number of a point in no cluster (noise, or not reached yet).
+const UNCLASSIFIED: u32 = u32::MAX;
+
 /// Role of a point in the clustering.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -268,8 +271,8 @@ pub fn dbscan(points: &[Vec3], radius: f64, min_points: usize) -> Clustering {
         }
     }
 
-    // 3. Cluster numbers in order of each component's lowest-index core point.
-    const UNCLASSIFIED: u32 = u32::MAX;
+    // 3. Cluster numbers in order of each component's lowest-index core point, then each
+    //    cell's (UNCLASSIFIED: no core point).
     let mut number = vec![UNCLASSIFIED; cells];
     let mut raw = vec![UNCLASSIFIED; n];
     let mut raw_sizes: Vec<usize> = Vec::new();
@@ -284,6 +287,15 @@ pub fn dbscan(points: &[Vec3], radius: f64, min_points: usize) -> Clustering {
             raw_sizes[raw[i] as usize] += 1;
         }
     }
+    let cluster_of_cell: Vec<u32> = (0..cells)
+        .map(|c| {
+            if has_core[c] {
+                number[find(&mut parent, c) as usize]
+            } else {
+                UNCLASSIFIED
+            }
+        })
+        .collect();
     // 4. Border points: the lowest-numbered cluster with a core point within ε.
     let mut rows = Rows::new();
     for c in 0..cells {
@@ -300,10 +312,7 @@ pub fn dbscan(points: &[Vec3], radius: f64, min_points: usize) -> Clustering {
             let p = &grid.sorted[k];
             let mut best = UNCLASSIFIED;
             for other in windows.iter().cloned().flatten() {
-                if !has_core[other] {
-                    continue;
-                }
-                let cluster = number[find(&mut parent, other) as usize];
+                let cluster = cluster_of_cell[other];
                 if cluster < best
                     && grid
                         .range(other)
@@ -333,7 +342,6 @@ fn textbook_dbscan(points: &[Vec3], radius: f64, min_points: usize) -> Clusterin
         .map(|l| l.len() + 1 >= min_points)
         .collect();
 
-    const UNCLASSIFIED: u32 = u32::MAX;
     let mut raw = vec![UNCLASSIFIED; n];
     let mut raw_sizes: Vec<usize> = Vec::new();
     let mut queue = VecDeque::new();
@@ -380,9 +388,8 @@ fn find(parent: &mut [u32], c: usize) -> u32 {
 }
 
 /// Points sorted into cells of side ε/√3 (shrunk by 10⁻⁹, so that rounding cannot put two
-/// points more than ε apart into one cell), each cell with the cells around it that may
-/// hold a point within ε (index differences of at most 2 on each axis: three cells apart
-/// is more than 2ε/√3 > ε).
+/// points more than ε apart into one cell). A point within ε of another lies in a cell at
+/// most 2 away on each axis (three cells apart is more than 2ε/√3 > ε): [`Rows`] finds them.
 struct CliqueGrid {
     /// Point indices, by cell.
     order: Vec<u32>,
@@ -517,7 +524,6 @@ impl Rows {
 /// sizes, the core flags and the isolated ones: labels by size, largest first, discovery
 /// order among equals.
 fn relabel(raw: Vec<u32>, raw_sizes: &[usize], core: &[bool], isolated: Vec<bool>) -> Clustering {
-    const UNCLASSIFIED: u32 = u32::MAX;
     let n = raw.len();
     // The stable sort keeps discovery order among equals.
     let mut by_size: Vec<usize> = (0..raw_sizes.len()).collect();
