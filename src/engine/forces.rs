@@ -1,6 +1,7 @@
 //! The force pass: bridge life cycle, pair and wall forces, and their accumulation in a
 //! fixed order (the same bits whatever the thread count).
 
+use super::chunks::PairChunks;
 use super::stability::{StableStep, stability_damping};
 use super::*;
 use crate::contact::PairForce;
@@ -44,12 +45,13 @@ impl Simulation {
     ///    contacts with an event are found first, from their gap;
     /// 2. pair forces, each pair touching only its own history (in parallel above
     ///    [`PARALLEL_MIN_PAIRS`] candidate pairs and more than one thread);
-    /// 3. accumulation into the particles in (i, j) order, then the wall contacts (in
-    ///    parallel, each particle gathers its own pairs in that order: [`Incidence`]).
+    /// 3. accumulation into the particles in (i, j) order, then the wall contacts.
     ///
     /// On one thread the three are one loop over the pairs (a pair's force reads only its
     /// own bridge, so its life cycle can run just before it), then the wall's life cycle
-    /// and contacts: the same events in the same order.
+    /// and contacts: the same events in the same order. In parallel, 2 and 3 are that loop
+    /// over contiguous chunks of the pairs, one per thread, and each particle's sum is
+    /// completed in pair order after them ([`super::chunks`]).
     ///
     /// The result is the same bit for bit whatever the thread count.
     fn accumulate<L: PairLaw>(&mut self, law: &L, dt: f64) {
@@ -64,8 +66,7 @@ impl Simulation {
             neighbors,
             pair_history,
             pair_results,
-            pair_sums,
-            incidence,
+            pair_chunks,
             bridge_events,
             wall_history,
             bridge_share,
@@ -209,75 +210,63 @@ impl Simulation {
             );
         };
         // In parallel (without the per-contact exponential update, which needs every
-        // particle's load first): the pair forces into the buffer, then each particle gathers
-        // its pairs in pair order (the sums of the sequential pass, the same bits).
-        let gathered = parallel && !exponential;
-        if gathered {
-            incidence.update(n, neighbors);
-            // Each pair's force, built in place (moving whole results costs a memmove
-            // each) with the sequential pass's own expressions (torques as in `apply`).
-            pair_sums.clear();
-            pair_sums.resize(neighbors.pairs.len(), None);
-            stable = neighbors
-                .pairs
-                .par_iter()
-                .zip(pair_history.par_iter_mut())
-                .zip(pair_sums.par_iter_mut())
-                .enumerate()
-                .with_min_len(PARALLEL_CHUNK)
-                .filter_map(|(k, ((&(i, j), history), out))| {
-                    let (i, j) = (i as usize, j as usize);
-                    let (c, pf) = bodies.pair_force(law, k, i, j, history, dt)?;
-                    let lever = c.kin.normal.cross(&pf.tangential);
-                    *out = Some(PairSum {
-                        force: pf.force,
-                        torque_i: c.lever_i * lever + pf.rolling_torque,
-                        torque_j: c.lever_j * lever - pf.rolling_torque,
-                        viscous_normal: pf.viscous_normal,
-                        normal: c.kin.normal,
-                    });
-                    let mut one = StableStep::NONE;
-                    add_stable(&mut one, &pf, c.kin.reduced_mass);
-                    Some(one)
-                })
-                .reduce(|| StableStep::NONE, StableStep::join);
-            let sums = &*pair_sums;
-            if implicit_on {
-                dampers.par_extend(
-                    neighbors
-                        .pairs
-                        .par_iter()
-                        .zip(sums.par_iter())
-                        .with_min_len(PARALLEL_CHUNK)
-                        .filter_map(|(&(i, j), s)| {
-                            s.filter(|s| s.viscous_normal > 0.0).map(|s| Damper {
-                                i,
-                                j: Some(j),
-                                c: s.viscous_normal,
-                                normal: s.normal,
-                            })
-                        }),
-                );
+        // particle's load first): the one-thread loop over contiguous chunks of the pairs, one
+        // per thread ([`super::chunks`], the same bits).
+        let chunked = parallel && !exponential;
+        if chunked {
+            let count = rayon::current_num_threads();
+            pair_chunks.update(n, neighbors, pair_history, count);
+            let PairChunks {
+                bounds,
+                owner,
+                chunks,
+                range_len,
+                ..
+            } = &mut *pair_chunks;
+            let range_len = *range_len;
+            let (owner, pairs, external) = (&*owner, &neighbors.pairs, &*force);
+            let mut histories = Vec::with_capacity(count);
+            let mut rest = &mut pair_history[..];
+            for c in 0..count {
+                let (this, after) = rest.split_at_mut(bounds[c + 1] - bounds[c]);
+                histories.push(this);
+                rest = after;
             }
-            force
+            chunks
                 .par_iter_mut()
-                .zip(torque.par_iter_mut())
+                .zip(histories)
                 .enumerate()
-                .with_min_len(PARALLEL_CHUNK / 8)
-                .for_each(|(p, (f, t))| {
-                    for &e in incidence.of(p) {
-                        let Some(s) = &sums[(e >> 1) as usize] else {
+                .for_each(|(c, (sums, histories))| {
+                    sums.start(external);
+                    let me = c as u32;
+                    let first = bounds[c];
+                    for (off, history) in histories.iter_mut().enumerate() {
+                        let k = first + off;
+                        let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
+                        let Some((c, pf)) = bodies.pair_force(law, k, i, j, history, dt) else {
                             continue;
                         };
-                        if e & 1 == 0 {
-                            *f += s.force;
-                            *t += s.torque_i;
-                        } else {
-                            *f -= s.force;
-                            *t += s.torque_j;
+                        // `add_contact`'s expressions (force[j] −= F is force[j] += (−F)).
+                        let lever = c.kin.normal.cross(&pf.tangential);
+                        let torque_i = c.lever_i * lever + pf.rolling_torque;
+                        let torque_j = c.lever_j * lever - pf.rolling_torque;
+                        sums.add(owner, me, i, pf.force, torque_i, range_len);
+                        sums.add(owner, me, j, -pf.force, torque_j, range_len);
+                        add_stable(&mut sums.stable, &pf, c.kin.reduced_mass);
+                        if implicit_on && pf.viscous_normal > 0.0 {
+                            sums.dampers.push(Damper {
+                                i: i as u32,
+                                j: Some(j as u32),
+                                c: pf.viscous_normal,
+                                normal: c.kin.normal,
+                            });
                         }
                     }
                 });
+            for sums in chunks.iter() {
+                stable = stable.join(sums.stable);
+                dampers.extend_from_slice(&sums.dampers);
+            }
         }
         if fused {
             // Sequential: each pair's life cycle, then its force, accumulated as soon as it
@@ -351,10 +340,69 @@ impl Simulation {
                 }
             }
         }
+        // In parallel: each particle range's sums completed in pair order (its owners' sums,
+        // then the later chunks' contributions, chunk after chunk), then its wall contacts
+        // in particle order ([`super::chunks`]).
+        if chunked {
+            let PairChunks {
+                owner,
+                chunks,
+                ranges,
+                range_len,
+                ..
+            } = &mut *pair_chunks;
+            let (owner, chunks, len) = (&*owner, &*chunks, *range_len);
+            force
+                .par_chunks_mut(len)
+                .zip(torque.par_chunks_mut(len))
+                .zip(wall_history.par_chunks_mut(len))
+                .zip(ranges.par_iter_mut())
+                .enumerate()
+                .for_each(|(r, (((force, torque), walls), range))| {
+                    let first = r * len;
+                    for (o, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
+                        if let Some(sums) = chunks.get(owner[first + o] as usize) {
+                            *f = sums.force[first + o];
+                            *t = sums.torque[first + o];
+                        }
+                    }
+                    for sums in chunks {
+                        for &(p, f, t) in &sums.deferred[r] {
+                            force[p as usize - first] += f;
+                            torque[p as usize - first] += t;
+                        }
+                    }
+                    range.start();
+                    let Some(w) = &wall else {
+                        return;
+                    };
+                    for (o, history) in walls.iter_mut().enumerate() {
+                        let i = first + o;
+                        let Some((c, pf)) = bodies.wall_force(law, i, w, history, dt) else {
+                            continue;
+                        };
+                        if implicit_on && pf.viscous_normal > 0.0 {
+                            range.dampers.push(Damper {
+                                i: i as u32,
+                                j: None,
+                                c: pf.viscous_normal,
+                                normal: c.kin.normal,
+                            });
+                        }
+                        let levers = (c.lever_i, c.lever_j);
+                        add_contact(force, torque, (o, None), &c.kin.normal, levers, &pf);
+                        add_stable(&mut range.stable, &pf, c.kin.reduced_mass);
+                    }
+                });
+            for range in ranges.iter() {
+                stable = stable.join(range.stable);
+                dampers.extend_from_slice(&range.dampers);
+            }
+        }
         // Wall contacts, each touching only its own history (kept in particle order;
         // accumulated after the pairs).
         wall_results.clear();
-        if let Some(w) = &wall {
+        if let Some(w) = wall.as_ref().filter(|_| !chunked) {
             let contact = |(i, history): (usize, &mut ContactHistory)| {
                 let (c, f) = bodies.wall_force(law, i, w, history, dt)?;
                 Some((i as u32, result_of(c, f)))
@@ -525,17 +573,6 @@ pub(super) struct PairResult {
     tangential_velocity: Vec3,
 }
 
-/// What the parallel accumulation gathers of one pair: its force on i, the torques on i and
-/// j, and its lubrication damper (c = 0: none).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct PairSum {
-    force: Vec3,
-    torque_i: Vec3,
-    torque_j: Vec3,
-    viscous_normal: f64,
-    normal: Vec3,
-}
-
 /// Items per rayon task in the parallel passes (enough work to amortise a task).
 pub(super) const PARALLEL_CHUNK: usize = 512;
 
@@ -544,53 +581,6 @@ struct ContactGeometry {
     kin: Kinematics,
     lever_i: f64,
     lever_j: f64,
-}
-
-/// Each particle's pairs in pair-list order: entry 2k for pair k seen from its first body,
-/// 2k + 1 from its second. Summing a particle's pair results in this order adds them in the
-/// order the sequential pass does, so the parallel accumulation gives the same bits.
-#[derive(Debug, Clone, Default)]
-pub(super) struct Incidence {
-    /// Particle p's entries are `entries[start[p]..start[p + 1]]`.
-    start: Vec<u32>,
-    entries: Vec<u32>,
-    /// The neighbour list build it was made from ([`NeighborList::builds`]).
-    built_from: Option<u64>,
-}
-
-impl Incidence {
-    /// Rebuilds it if the neighbour list changed since (only the parallel path needs it).
-    fn update(&mut self, n: usize, neighbors: &NeighborList) {
-        if self.built_from != Some(neighbors.builds) {
-            self.build(n, &neighbors.pairs);
-            self.built_from = Some(neighbors.builds);
-        }
-    }
-
-    fn build(&mut self, n: usize, pairs: &[(u32, u32)]) {
-        self.start.clear();
-        self.start.resize(n + 1, 0);
-        for &(i, j) in pairs {
-            self.start[i as usize + 1] += 1;
-            self.start[j as usize + 1] += 1;
-        }
-        for p in 0..n {
-            self.start[p + 1] += self.start[p];
-        }
-        let mut next = self.start[..n].to_vec();
-        self.entries.clear();
-        self.entries.resize(2 * pairs.len(), 0);
-        for (k, &(i, j)) in pairs.iter().enumerate() {
-            for (body, side) in [(i as usize, 0), (j as usize, 1)] {
-                self.entries[next[body] as usize] = 2 * k as u32 + side;
-                next[body] += 1;
-            }
-        }
-    }
-
-    fn of(&self, p: usize) -> &[u32] {
-        &self.entries[self.start[p] as usize..self.start[p + 1] as usize]
-    }
 }
 
 /// R* and m* of a candidate pair \[m, kg\] (`material::reduced_radius`/`reduced_mass`, the

@@ -25,6 +25,7 @@
 //! assert!(sim.kinetic_energy() < 0.01 * 0.5 * sim.particles.mass[0] * 0.1f64.powi(2));
 //! ```
 
+mod chunks;
 mod forces;
 mod range;
 #[cfg(test)]
@@ -36,7 +37,7 @@ mod types;
 pub mod viscous;
 
 pub use forces::PARALLEL_MIN_PAIRS;
-use forces::{Incidence, PARALLEL_CHUNK, PairResult, PairSum, Reduced};
+use forces::{PARALLEL_CHUNK, PairResult, Reduced};
 use stability::particle_fine;
 pub use types::*;
 
@@ -74,11 +75,9 @@ pub struct Simulation {
     pair_reduced: Vec<Reduced>,
     /// Force pass results of `neighbors.pairs[k]` (a reused buffer).
     pair_results: Vec<Option<PairResult>>,
-    /// The parallel accumulation's per-pair sums (a reused buffer).
-    pair_sums: Vec<Option<PairSum>>,
-    /// Each particle's pairs in pair order, for the parallel accumulation (rebuilt after
-    /// the neighbour list, when the parallel path runs).
-    incidence: Incidence,
+    /// The cut of the pair list for the parallel force pass, and each chunk's sums (rebuilt
+    /// after the neighbour list, when that path runs).
+    pair_chunks: chunks::PairChunks,
     /// Pairs whose bridge forms or ruptures this pass (a reused buffer).
     bridge_events: Vec<u32>,
     /// History of each particle's wall contact.
@@ -147,8 +146,7 @@ impl Simulation {
             pair_history: Vec::new(),
             pair_reduced: Vec::new(),
             pair_results: Vec::new(),
-            pair_sums: Vec::new(),
-            incidence: Incidence::default(),
+            pair_chunks: chunks::PairChunks::default(),
             bridge_events: Vec::new(),
             wall_history: vec![ContactHistory::default(); n],
             bridge_share,
@@ -802,14 +800,36 @@ mod tests {
     }
 
     fn thread_count_independent(law: LawKind, integration: ViscousIntegration, on_wall: bool) {
+        // On the wall: the first 9 particles there, then (the cloud mirrored in z) the last
+        // 9, whose sums take contributions from several chunks of the pair list before
+        // their wall contacts.
+        for last in if on_wall {
+            vec![false, true]
+        } else {
+            vec![false]
+        } {
+            thread_count_independent_with(law, integration, on_wall, last);
+        }
+    }
+
+    fn thread_count_independent_with(
+        law: LawKind,
+        integration: ViscousIntegration,
+        on_wall: bool,
+        last: bool,
+    ) {
         let run = |threads: Option<usize>| {
             let mut sim = cloud(law);
             if on_wall {
-                // The bottom layer (the first 9) 50 nm into the wall, everything moving at
-                // it at 1 m/s.
+                // The bottom layer 50 nm into the wall, everything moving at it at 1 m/s.
                 let p = &mut sim.particles;
-                for k in 0..p.len() {
-                    if k < 9 {
+                let n = p.len();
+                for k in 0..n {
+                    if last {
+                        p.position[k].z = 264e-6 - p.position[k].z;
+                        p.velocity[k].z = -p.velocity[k].z;
+                    }
+                    if (last && k >= n - 9) || (!last && k < 9) {
                         p.position[k].z = p.radius[k] - 50e-9;
                     }
                     p.velocity[k].z -= 1.0;
@@ -841,8 +861,14 @@ mod tests {
             digest(&sim)
         };
         let serial = run(None);
-        assert_eq!(serial, run(Some(1)), "{law:?} {integration:?}");
-        assert_eq!(serial, run(Some(3)), "{law:?} {integration:?}");
+        // Two threads and more: the pair list cut in as many chunks.
+        for threads in [1, 2, 3, 5] {
+            assert_eq!(
+                serial,
+                run(Some(threads)),
+                "{law:?} {integration:?} {threads} threads, last {last}"
+            );
+        }
     }
 
     #[test]

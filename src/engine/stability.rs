@@ -157,6 +157,12 @@ pub(super) struct StableStep {
     mass_per_damping: f64,
 }
 
+impl Default for StableStep {
+    fn default() -> Self {
+        StableStep::NONE
+    }
+}
+
 impl StableStep {
     /// No contact yet: an unbounded step.
     pub(super) const NONE: StableStep = StableStep {
