@@ -536,12 +536,20 @@ pub fn analyse(
         check("incident_kinetic_energy", e, ">= 0 J", |x| x >= 0.0)?;
     }
 
-    let bond_counts = bond_stats(&bonds, &initial);
-    let clustering = dbscan(&p.position, settings.neighbour_radius, settings.min_points);
+    // The fragment count beside the bond and wall sums (two pool threads where there are;
+    // each part is the same whichever thread runs it).
+    let (clustering, (bond_counts, adhesive_force_n, bond_energy_j)) = rayon::join(
+        || dbscan(&p.position, settings.neighbour_radius, settings.min_points),
+        || {
+            (
+                bond_stats(&bonds, &initial),
+                total_adhesive_force(p, input.wall_contacts, &settings.model),
+                total_bond_energy(p, &initial, &settings.model),
+            )
+        },
+    );
     let frag = fragment_stats(&clustering, settings.min_points);
     let mass_kg = p.total_mass();
-    let adhesive_force_n = total_adhesive_force(p, input.wall_contacts, &settings.model);
-    let bond_energy_j = total_bond_energy(p, &initial, &settings.model);
     let delta = input
         .incident_kinetic_energy
         .filter(|_| bond_energy_j > 0.0)
