@@ -33,20 +33,25 @@ impl NeighborList {
         if self.reference.len() != positions.len() || range > self.range || positions.is_empty() {
             return true;
         }
-        if !positions.iter().all(|x| x.iter().all(|c| c.is_finite())) {
-            return true;
-        }
         let mean: Vec3 = positions
             .iter()
             .zip(&self.reference)
             .map(|(x, x0)| x - x0)
             .sum::<Vec3>()
             / positions.len() as f64;
+        // A non-finite position, now or at the last build, makes the mean non-finite: rebuild
+        // (one pass fewer than testing every position first).
+        if !mean.iter().all(|c| c.is_finite()) {
+            return true;
+        }
         let limit = 0.25 * self.skin * self.skin;
-        positions
-            .iter()
-            .zip(&self.reference)
-            .any(|(x, x0)| (x - x0 - mean).norm_squared() > limit)
+        let moved = |(x, x0): (&Vec3, &Vec3)| (x - x0 - mean).norm_squared() > limit;
+        if positions.len() >= PARALLEL_MIN_PARTICLES && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            positions.par_iter().zip(&self.reference).any(moved)
+        } else {
+            positions.iter().zip(&self.reference).any(moved)
+        }
     }
 
     /// Rebuilds the list with a cell list of edge ≥ 2 r_max + range + skin.

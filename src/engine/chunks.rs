@@ -20,7 +20,7 @@ use crate::contact::ContactHistory;
 use crate::neighbors::NeighborList;
 use crate::state::Vec3;
 
-/// `owner` of a particle in no pair: its force stays the external force, its torque zero.
+/// `owner` of a particle in no pair: its force is the external force, its torque zero.
 const NO_OWNER: u32 = u32::MAX;
 
 /// Weight of a pair in contact at the cut, against 1 for an idle one: a contact's force
@@ -132,10 +132,10 @@ impl PairChunks {
 }
 
 impl ChunkSums {
-    /// Starts the owned particles' sums from `external` (force; torque zero).
-    pub(super) fn start(&mut self, external: &[Vec3]) {
+    /// Starts the owned particles' sums: force `external(p)`, torque zero.
+    pub(super) fn start(&mut self, external: impl Fn(usize) -> Vec3) {
         for &p in &self.owned {
-            self.force[p as usize] = external[p as usize];
+            self.force[p as usize] = external(p as usize);
             self.torque[p as usize] = Vec3::zeros();
         }
         self.deferred.iter_mut().for_each(Vec::clear);

@@ -157,26 +157,15 @@ impl Simulation {
             previous_force.clear();
             previous_force.extend_from_slice(force);
         }
+        // In parallel (without the per-contact exponential update, which needs every
+        // particle's load first): the one-thread loop over contiguous chunks of the pairs, one
+        // per thread ([`super::chunks`], the same bits), which starts the sums itself.
+        let chunked = parallel && !exponential;
         // Forces start from the external force.
-        for i in 0..n {
-            force[i] = Vec3::zeros();
-            torque[i] = Vec3::zeros();
-        }
-        match external {
-            ExternalForce::None => {}
-            ExternalForce::Constant(f) => {
-                for i in 0..n.min(f.len()) {
-                    force[i] += f[i];
-                }
-            }
-            ExternalForce::TowardPoint { centre, magnitude } => {
-                for i in 0..n.min(magnitude.len()) {
-                    let d = *centre - position[i];
-                    let len = d.norm();
-                    if len > 0.0 {
-                        force[i] += magnitude[i] * d / len;
-                    }
-                }
+        if !chunked {
+            for i in 0..n {
+                force[i] = external.on(i, &position[i]);
+                torque[i] = Vec3::zeros();
             }
         }
         let result_of = |c: ContactGeometry, force: PairForce| PairResult {
@@ -209,10 +198,6 @@ impl Simulation {
                 reduced_mass,
             );
         };
-        // In parallel (without the per-contact exponential update, which needs every
-        // particle's load first): the one-thread loop over contiguous chunks of the pairs, one
-        // per thread ([`super::chunks`], the same bits).
-        let chunked = parallel && !exponential;
         if chunked {
             let count = rayon::current_num_threads();
             pair_chunks.update(n, neighbors, pair_history, count);
@@ -224,7 +209,7 @@ impl Simulation {
                 ..
             } = &mut *pair_chunks;
             let range_len = *range_len;
-            let (owner, pairs, external) = (&*owner, &neighbors.pairs, &*force);
+            let (owner, pairs, external) = (&*owner, &neighbors.pairs, &*external);
             let mut histories = Vec::with_capacity(count);
             let mut rest = &mut pair_history[..];
             for c in 0..count {
@@ -237,7 +222,7 @@ impl Simulation {
                 .zip(histories)
                 .enumerate()
                 .for_each(|(c, (sums, histories))| {
-                    sums.start(external);
+                    sums.start(|p| external.on(p, &position[p]));
                     let me = c as u32;
                     let first = bounds[c];
                     for (off, history) in histories.iter_mut().enumerate() {
@@ -361,10 +346,11 @@ impl Simulation {
                 .for_each(|(r, (((force, torque), walls), range))| {
                     let first = r * len;
                     for (o, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
-                        if let Some(sums) = chunks.get(owner[first + o] as usize) {
-                            *f = sums.force[first + o];
-                            *t = sums.torque[first + o];
-                        }
+                        let p = first + o;
+                        (*f, *t) = match chunks.get(owner[p] as usize) {
+                            Some(sums) => (sums.force[p], sums.torque[p]),
+                            None => (external.on(p, &position[p]), Vec3::zeros()),
+                        };
                     }
                     for sums in chunks {
                         for &(p, f, t) in &sums.deferred[r] {

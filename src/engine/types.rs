@@ -77,6 +77,33 @@ pub enum ExternalForce {
     },
 }
 
+impl ExternalForce {
+    /// The force on particle i at `position` \[N\] (zero where its list has no entry), as
+    /// 0 + F: the bits of the force pass's sum started from zero.
+    #[inline]
+    pub(crate) fn on(&self, i: usize, position: &Vec3) -> Vec3 {
+        let mut f = Vec3::zeros();
+        match self {
+            ExternalForce::None => {}
+            ExternalForce::Constant(forces) => {
+                if let Some(g) = forces.get(i) {
+                    f += g;
+                }
+            }
+            ExternalForce::TowardPoint { centre, magnitude } => {
+                if let Some(&m) = magnitude.get(i) {
+                    let d = *centre - position;
+                    let len = d.norm();
+                    if len > 0.0 {
+                        f += m * d / len;
+                    }
+                }
+            }
+        }
+        f
+    }
+}
+
 /// A contact, between two particles (i < j) or a particle and the wall.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum ContactId {
