@@ -217,14 +217,11 @@ impl Simulation {
                 histories.push(this);
                 rest = after;
             }
-            chunks
-                .par_iter_mut()
-                .zip(histories)
-                .enumerate()
-                .for_each(|(c, (sums, histories))| {
+            chunks.par_iter_mut().zip(histories).enumerate().for_each(
+                |(chunk, (sums, histories))| {
                     sums.start(|p| external.on(p, &position[p]));
-                    let me = c as u32;
-                    let first = bounds[c];
+                    let me = chunk as u32;
+                    let first = bounds[chunk];
                     for (off, history) in histories.iter_mut().enumerate() {
                         let k = first + off;
                         let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
@@ -247,7 +244,8 @@ impl Simulation {
                             });
                         }
                     }
-                });
+                },
+            );
             for sums in chunks.iter() {
                 stable = stable.join(sums.stable);
                 dampers.extend_from_slice(&sums.dampers);

@@ -611,11 +611,11 @@ impl Impact {
         })
     }
 
-    /// The energy guard on the current state: records the gain, errors beyond the tolerance.
-    fn check_energy(&mut self) -> Result<(), GuardError> {
-        use crate::impact::guard::{ENERGY_GAIN_TOLERANCE, tracked_energy};
-        let gain =
-            (tracked_energy(&self.sim) - self.ck.initial_energy) / self.ck.incident_kinetic_energy;
+    /// The energy guard on the current state, whose tracked energy is `energy` \[J\]: records
+    /// the gain, errors beyond the tolerance.
+    fn check_energy(&mut self, energy: f64) -> Result<(), GuardError> {
+        use crate::impact::guard::ENERGY_GAIN_TOLERANCE;
+        let gain = (energy - self.ck.initial_energy) / self.ck.incident_kinetic_energy;
         self.ck.max_energy_gain = self.ck.max_energy_gain.max(gain);
         if gain > ENERGY_GAIN_TOLERANCE || gain.is_nan() {
             return Err(GuardError::EnergyGain {
@@ -630,9 +630,15 @@ impl Impact {
         Ok(())
     }
 
-    /// Takes one sample (analysis, time-series row) and returns the verdict.
-    fn sample(&mut self) -> (Verdict, Analysis, Vec<u32>) {
-        let (a, _, wall) = self.analyse_now();
+    /// The energy guard, then one sample (analysis, time-series row) and its verdict. The
+    /// guard's energy sum and the analysis run side by side (two pool threads where there
+    /// are; each is the same whichever thread runs it).
+    fn guard_and_sample(&mut self) -> Result<(Verdict, Analysis, Vec<u32>), GuardError> {
+        let (energy, (a, _, wall)) = rayon::join(
+            || crate::impact::guard::tracked_energy(&self.sim),
+            || self.analyse_now(),
+        );
+        self.check_energy(energy)?;
         let s = &a.summary;
         self.ck.samples.push(Sample {
             time: self.sim.time(),
@@ -648,7 +654,7 @@ impl Impact {
             .settings
             .stopping
             .verdict(&self.ck.samples, self.ck.incident_kinetic_energy);
-        (verdict, a, wall)
+        Ok((verdict, a, wall))
     }
 
     /// Runs to the verdict. `dir`: where dumps and checkpoints go (None: nowhere).
@@ -665,8 +671,7 @@ impl Impact {
         let cap = crate::impact::guard::resolved_speed(&self.sim, self.ck.settings.velocity);
         self.sim.set_max_speed(cap);
         if self.ck.sample_count == 0 {
-            self.check_energy()?;
-            let (_, a, _) = self.sample();
+            let (_, a, _) = self.guard_and_sample()?;
             if let Some(dir) = dir {
                 self.write_dumps(dir, &a)
                     .map_err(ImpactError::io("write dumps into", dir))?;
@@ -677,8 +682,7 @@ impl Impact {
                 return Ok(None);
             }
             self.sim.run(self.ck.settings.sample_every)?;
-            self.check_energy()?;
-            let (verdict, a, wall) = self.sample();
+            let (verdict, a, wall) = self.guard_and_sample()?;
             progress(&self.sim);
             let k = self.ck.sample_count;
             let st = self.ck.settings;
