@@ -228,20 +228,15 @@ impl Simulation {
                         let Some((c, pf)) = bodies.pair_force(law, k, i, j, history, dt) else {
                             continue;
                         };
-                        // `add_contact`'s expressions (force[j] −= F is force[j] += (−F)).
-                        let lever = c.kin.normal.cross(&pf.tangential);
-                        let torque_i = c.lever_i * lever + pf.rolling_torque;
-                        let torque_j = c.lever_j * lever - pf.rolling_torque;
+                        // `add_contact`'s sums (force[j] −= F is force[j] += (−F)).
+                        let levers = (c.lever_i, c.lever_j);
+                        let (torque_i, torque_j) = contact_torques(&c.kin.normal, levers, &pf);
                         sums.add(owner, me, i, pf.force, torque_i, range_len);
                         sums.add(owner, me, j, -pf.force, torque_j, range_len);
                         add_stable(&mut sums.stable, &pf, c.kin.reduced_mass);
-                        if implicit_on && pf.viscous_normal > 0.0 {
-                            sums.dampers.push(Damper {
-                                i: i as u32,
-                                j: Some(j as u32),
-                                c: pf.viscous_normal,
-                                normal: c.kin.normal,
-                            });
+                        let ij = (i, Some(j));
+                        if let Some(d) = lubrication_damper(implicit_on, ij, &pf, c.kin.normal) {
+                            sums.dampers.push(d);
                         }
                     }
                 },
@@ -267,16 +262,12 @@ impl Simulation {
                 let Some((c, pf)) = bodies.pair_force(law, k, i, j, history, dt) else {
                     continue;
                 };
-                if implicit_on && pf.viscous_normal > 0.0 {
-                    dampers.push(Damper {
-                        i: i as u32,
-                        j: Some(j as u32),
-                        c: pf.viscous_normal,
-                        normal: c.kin.normal,
-                    });
+                let ij = (i, Some(j));
+                if let Some(d) = lubrication_damper(implicit_on, ij, &pf, c.kin.normal) {
+                    dampers.push(d);
                 }
                 let levers = (c.lever_i, c.lever_j);
-                add_contact(force, torque, (i, Some(j)), &c.kin.normal, levers, &pf);
+                add_contact(force, torque, ij, &c.kin.normal, levers, &pf);
                 add_stable(&mut stable, &pf, c.kin.reduced_mass);
             }
         }
@@ -365,13 +356,10 @@ impl Simulation {
                         let Some((c, pf)) = bodies.wall_force(law, i, w, history, dt) else {
                             continue;
                         };
-                        if implicit_on && pf.viscous_normal > 0.0 {
-                            range.dampers.push(Damper {
-                                i: i as u32,
-                                j: None,
-                                c: pf.viscous_normal,
-                                normal: c.kin.normal,
-                            });
+                        let wall_ij = (i, None);
+                        if let Some(d) = lubrication_damper(implicit_on, wall_ij, &pf, c.kin.normal)
+                        {
+                            range.dampers.push(d);
                         }
                         let levers = (c.lever_i, c.lever_j);
                         add_contact(force, torque, (o, None), &c.kin.normal, levers, &pf);
@@ -383,10 +371,10 @@ impl Simulation {
                 dampers.extend_from_slice(&range.dampers);
             }
         }
-        // Wall contacts, each touching only its own history (kept in particle order;
+        // Otherwise, wall contacts, each touching only its own history (kept in particle order;
         // accumulated after the pairs).
         wall_results.clear();
-        if let Some(w) = wall.as_ref().filter(|_| !chunked) {
+        if !chunked && let Some(w) = &wall {
             let contact = |(i, history): (usize, &mut ContactHistory)| {
                 let (c, f) = bodies.wall_force(law, i, w, history, dt)?;
                 Some((i as u32, result_of(c, f)))
@@ -420,13 +408,11 @@ impl Simulation {
                             exponential_damping(r.force.viscous_normal, r.reduced_mass, step_dt)
                                 / load.max(1.0);
                         exponential_viscous(r, c_n, 2.0 / 7.0 * m_lim, step_dt);
-                    } else if implicit_on {
-                        dampers.push(Damper {
-                            i: i as u32,
-                            j: j.map(|j| j as u32),
-                            c: r.force.viscous_normal,
-                            normal: r.normal,
-                        });
+                    } else {
+                        if let Some(d) = lubrication_damper(implicit_on, (i, j), &r.force, r.normal)
+                        {
+                            dampers.push(d);
+                        }
                     }
                 }
                 let levers = (r.lever_i, r.lever_j);
@@ -520,25 +506,53 @@ impl Simulation {
     }
 }
 
-/// Adds one contact's force and torques to bodies i and j (`None`: the wall), the sequential
-/// passes' one expression: the force on i and its opposite on j, each body's lever arm
-/// (`levers` = (i's, j's)) times n × F_t, and the rolling torque.
+/// Adds one contact's force and torques to bodies i and j (`None`: the wall): the force on i
+/// and its opposite on j, and [`contact_torques`].
 #[inline(always)]
 fn add_contact(
     force: &mut [Vec3],
     torque: &mut [Vec3],
     (i, j): (usize, Option<usize>),
     normal: &Vec3,
-    (lever_i, lever_j): (f64, f64),
+    levers: (f64, f64),
     pf: &PairForce,
 ) {
-    let lever = normal.cross(&pf.tangential);
+    let (torque_i, torque_j) = contact_torques(normal, levers, pf);
     force[i] += pf.force;
-    torque[i] += lever_i * lever + pf.rolling_torque;
+    torque[i] += torque_i;
     if let Some(j) = j {
         force[j] -= pf.force;
-        torque[j] += lever_j * lever - pf.rolling_torque;
+        torque[j] += torque_j;
     }
+}
+
+/// The torques of one contact on i and on j, every force pass's one expression: each body's
+/// lever arm (`levers` = (i's, j's)) times n × F_t, and the rolling torque (−it on j).
+#[inline(always)]
+fn contact_torques(normal: &Vec3, (lever_i, lever_j): (f64, f64), pf: &PairForce) -> (Vec3, Vec3) {
+    let lever = normal.cross(&pf.tangential);
+    (
+        lever_i * lever + pf.rolling_torque,
+        lever_j * lever - pf.rolling_torque,
+    )
+}
+
+/// The lubrication damper of contact (i, j) (`None`: the wall) for the implicit solve, of
+/// coefficient `pf.viscous_normal` along `normal` (`None`: explicit damping, or no viscous
+/// force).
+#[inline(always)]
+fn lubrication_damper(
+    implicit: bool,
+    (i, j): (usize, Option<usize>),
+    pf: &PairForce,
+    normal: Vec3,
+) -> Option<Damper> {
+    (implicit && pf.viscous_normal > 0.0).then(|| Damper {
+        i: i as u32,
+        j: j.map(|j| j as u32),
+        c: pf.viscous_normal,
+        normal,
+    })
 }
 
 /// Candidate-pair count above which the force pass runs on the rayon thread pool.
