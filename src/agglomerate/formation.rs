@@ -29,10 +29,17 @@
 //! slowest impact (0.5 m/s, Table 4:1), i.e. a residual kinetic energy ≤ 4·10⁻⁶ of the
 //! incident one. At rest, the velocities are set to zero before the file is written (the
 //! rigid drift of the whole is not damped by anything and would otherwise be kept).
+//!
+//! # Numbering
+//! The file numbers the particles along the Morton curve of their rest positions
+//! ([`crate::engine::order`]): neighbours in space are neighbours in memory in every later
+//! stage (the impacts ran 8–9 % faster on one thread, paper/performance.md §13). Insertion and
+//! formation run in the insertion order; only the written state is renumbered.
 
 use super::StageError;
 use crate::analysis::BondKind;
 use crate::contact::{Conventions, LawKind};
+use crate::engine::order::morton_order;
 use crate::engine::{ExternalForce, SimConfig, Simulation, SimulationError, SimulationState};
 use crate::error::{InputError, check};
 use crate::io::checkpoint::{self, CheckpointError};
@@ -603,6 +610,11 @@ pub fn form_scene(
     }
     // At rest: what moves is the rigid drift of the whole (< 1 mm/s inside it); written at rest.
     stop_all(&mut sim.particles);
+    // Numbered along the Morton curve of the rest positions, so that neighbours in space are
+    // neighbours in memory for every later stage (paper/performance.md §13); the forces are
+    // evaluated again in the new numbering.
+    let order = morton_order(&sim.particles.position);
+    let mut sim = Simulation::restore(sim.config().clone(), sim.state().renumbered(&order)?)?;
     sim.evaluate_forces(false);
     Ok(AgglomerateFile {
         version: AGGLOMERATE_FILE_VERSION,

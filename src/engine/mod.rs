@@ -27,6 +27,7 @@
 
 mod chunks;
 mod forces;
+pub mod order;
 mod range;
 #[cfg(test)]
 mod same_bits;
