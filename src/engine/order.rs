@@ -1,7 +1,7 @@
 //! Particle numbering in space: the Morton (Z-order) curve of the positions, and a state
 //! renumbered along it. Neighbours in space become neighbours in memory, so a pair's two
 //! particles share cache lines, and a contiguous chunk of the pair list touches a compact
-//! region (less of the parallel pass's deferred work, [`super::chunks`]).
+//! region (less of the parallel pass's deferred work, paper/performance.md §12).
 
 use super::*;
 
