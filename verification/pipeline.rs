@@ -63,7 +63,8 @@ fn impact(agg: &AgglomerateFile, velocity: f64, cap: f64) -> Summary {
 
 /// 300 particles of seed 1 kept a steady 5.7 mm/s for 4 ms of each stage while twisting
 /// about single bonds was free (the thesis's rolling torque); with the formation law's
-/// twisting torque both stages reach rest.
+/// twisting torque both stages reach rest. The file numbers them along the Morton curve of
+/// their rest positions (formation.rs, Numbering).
 #[test]
 fn formation_with_dangling_branches_reaches_rest() {
     let s = FormationSettings {
@@ -80,6 +81,8 @@ fn formation_with_dangling_branches_reaches_rest() {
             s.name, s.duration
         );
     }
+    let order = capdem::engine::order::morton_order(&a.state.particles.position);
+    assert_eq!(order, (0..300).collect::<Vec<_>>());
 }
 
 /// Before the first contact nothing is bonded: a rest criterion over the bonded particles

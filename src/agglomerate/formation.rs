@@ -33,8 +33,9 @@
 //! # Numbering
 //! The file numbers the particles along the Morton curve of their rest positions
 //! ([`crate::engine::order`]): neighbours in space are neighbours in memory in every later
-//! stage (the impacts ran 8–9 % faster on one thread, paper/performance.md §13). Insertion and
-//! formation run in the insertion order; only the written state is renumbered.
+//! stage (on one thread the first 100 µs of an impact ran 7–16 % faster and a whole impact
+//! 0–7 %, paper/performance.md §13). Insertion and formation run in the insertion order; only
+//! the written state is renumbered.
 
 use super::StageError;
 use crate::analysis::BondKind;
