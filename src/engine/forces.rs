@@ -408,11 +408,10 @@ impl Simulation {
                             exponential_damping(r.force.viscous_normal, r.reduced_mass, step_dt)
                                 / load.max(1.0);
                         exponential_viscous(r, c_n, 2.0 / 7.0 * m_lim, step_dt);
-                    } else {
-                        if let Some(d) = lubrication_damper(implicit_on, (i, j), &r.force, r.normal)
-                        {
-                            dampers.push(d);
-                        }
+                    } else if let Some(d) =
+                        lubrication_damper(implicit_on, (i, j), &r.force, r.normal)
+                    {
+                        dampers.push(d);
                     }
                 }
                 let levers = (r.lever_i, r.lever_j);

@@ -55,7 +55,14 @@ impl SimulationState {
     /// and each contact gets the new ids. A pair whose ids swap order is seen from its other
     /// body: its tangential spring changes sign and its bridge's shares swap.
     pub fn renumbered(&self, order: &[usize]) -> Result<SimulationState, InputError> {
+        self.check_ids()?;
         let n = self.particles.len();
+        if order.len() != n {
+            return Err(InputError::Malformed {
+                field: "order".into(),
+                message: format!("{} indices for {n} particles", order.len()),
+            });
+        }
         let mut new_of_old = vec![usize::MAX; n];
         for (new, &old) in order.iter().enumerate() {
             if old >= n || new_of_old[old] != usize::MAX {
@@ -66,40 +73,33 @@ impl SimulationState {
             }
             new_of_old[old] = new;
         }
-        if order.len() != n {
-            return Err(InputError::Malformed {
-                field: "order".into(),
-                message: format!("{} indices for {n} particles", order.len()),
-            });
-        }
-        let pick = |v: &Vec<f64>| order.iter().map(|&o| v[o]).collect::<Vec<_>>();
-        let pick3 = |v: &Vec<Vec3>| order.iter().map(|&o| v[o]).collect::<Vec<_>>();
-        let p = &self.particles;
-        let particles = Particles {
-            position: pick3(&p.position),
-            velocity: pick3(&p.velocity),
-            angular_velocity: pick3(&p.angular_velocity),
-            force: pick3(&p.force),
-            torque: pick3(&p.torque),
-            radius: pick(&p.radius),
-            mass: pick(&p.mass),
-            material: order.iter().map(|&o| p.material[o]).collect(),
-            liquid: pick(&p.liquid),
-        };
-        // A per-particle list shorter than the particles (zero beyond it) keeps its zeros.
-        let pick_short3 = |v: &Vec<Vec3>| {
-            (0..n)
-                .map(|new| v.get(order[new]).copied().unwrap_or_else(Vec3::zeros))
+        // Each new slot takes its old particle's entry; a per-particle list shorter than the
+        // particles (zero beyond it, as the external force reads it) keeps its zeros.
+        fn pick<T: Copy>(v: &[T], order: &[usize], zero: T) -> Vec<T> {
+            order
+                .iter()
+                .map(|&o| v.get(o).copied().unwrap_or(zero))
                 .collect()
+        }
+        let p = &self.particles;
+        let z3 = Vec3::zeros();
+        let particles = Particles {
+            position: pick(&p.position, order, z3),
+            velocity: pick(&p.velocity, order, z3),
+            angular_velocity: pick(&p.angular_velocity, order, z3),
+            force: pick(&p.force, order, z3),
+            torque: pick(&p.torque, order, z3),
+            radius: pick(&p.radius, order, 0.0),
+            mass: pick(&p.mass, order, 0.0),
+            material: pick(&p.material, order, 0),
+            liquid: pick(&p.liquid, order, 0.0),
         };
         let external = match &self.external {
             ExternalForce::None => ExternalForce::None,
-            ExternalForce::Constant(f) => ExternalForce::Constant(pick_short3(f)),
+            ExternalForce::Constant(f) => ExternalForce::Constant(pick(f, order, z3)),
             ExternalForce::TowardPoint { centre, magnitude } => ExternalForce::TowardPoint {
                 centre: *centre,
-                magnitude: (0..n)
-                    .map(|new| magnitude.get(order[new]).copied().unwrap_or(0.0))
-                    .collect(),
+                magnitude: pick(magnitude, order, 0.0),
             },
         };
         let mut contacts: Vec<(ContactId, ContactHistory)> = self
@@ -127,7 +127,7 @@ impl SimulationState {
             particles,
             time: self.time,
             steps: self.steps,
-            bridge_share: pick(&self.bridge_share),
+            bridge_share: pick(&self.bridge_share, order, 0.0),
             contacts,
             external,
         })
