@@ -139,3 +139,57 @@ fn sharded_and_resumed_sweep_collects_like_one_process() {
     std::fs::remove_dir_all(single).unwrap();
     std::fs::remove_dir_all(sharded).unwrap();
 }
+
+/// The plan's scene (`sweep plan --scene`) wets with its own `[wetting]`: integration,
+/// CG tolerance and time cap reach the wet agglomerate (the sweep used `capdem wet`'s
+/// defaults in their place before, a 5 ms cap among them).
+#[test]
+fn sweep_wets_with_the_plan_scenes_wetting() {
+    let dir = fresh("wetting");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.with_extension("toml");
+    std::fs::write(
+        &scene,
+        "[wetting]\nviscous_integration = \"implicit_global_iterative\"\n\
+         cg_tolerance = 1e-4\nmax_time = 2e-7\n",
+    )
+    .unwrap();
+    let d = dir.join("sweep");
+    capdem(&[
+        "sweep",
+        "plan",
+        "--output",
+        d.to_str().unwrap(),
+        "--particles",
+        "40",
+        "--scene",
+        scene.to_str().unwrap(),
+    ]);
+    let path = d.join("plan.json");
+    let mut plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let cases = plan["cases"].as_array_mut().unwrap();
+    cases.retain(|c| c["velocity"] == 2.0 && c["liquid_content"] == 0.001);
+    assert_eq!(cases.len(), 1);
+    std::fs::write(&path, serde_json::to_string(&plan).unwrap()).unwrap();
+    capdem(&["sweep", "run", d.to_str().unwrap()]);
+    let wet = capdem::agglomerate::formation::AgglomerateFile::load(
+        &d.join("agglomerates/wet0.001_seed1.agg"),
+    )
+    .unwrap();
+    let stage = wet.stages.last().unwrap();
+    assert_eq!(stage.name, "wetting");
+    let w = wet.scene().unwrap().wetting;
+    // Stopped at the cap, which is read between rest checks (a 40-particle wetting takes
+    // microseconds to rest): one round of checks.
+    assert!(!stage.at_rest);
+    assert!(stage.steps <= w.rest.check_every, "{} steps", stage.steps);
+    assert_eq!(
+        w.viscous_integration,
+        capdem::engine::ViscousIntegration::ImplicitGlobalIterative
+    );
+    assert_eq!(w.cg_tolerance, 1e-4);
+    assert_eq!(w.liquid_content, Some(0.001));
+    std::fs::remove_dir_all(dir).unwrap();
+    std::fs::remove_file(scene).unwrap();
+}

@@ -40,6 +40,8 @@ pub struct WetSettings {
     pub viscosity: Option<f64>,
     /// Time integration of the viscous damping while wetting (default explicit).
     pub viscous_integration: ViscousIntegration,
+    /// Relative residual of the conjugate gradients (`implicit_global_iterative`).
+    pub cg_tolerance: f64,
     /// Bound on the projected steps, max_time / dt (refused above).
     pub max_steps: f64,
 }
@@ -58,6 +60,7 @@ impl WetSettings {
             max_time: 5e-3,
             viscosity: None,
             viscous_integration: ViscousIntegration::Explicit,
+            cg_tolerance: crate::engine::viscous::CG_TOLERANCE,
             max_steps: WET_MAX_STEPS,
         }
     }
@@ -71,6 +74,7 @@ impl WetSettings {
         w.time_step = self.time_step;
         w.max_time = self.max_time;
         w.viscous_integration = self.viscous_integration;
+        w.cg_tolerance = self.cg_tolerance;
         w.rest = self.rest;
         if let Some(mu) = self.viscosity {
             scene.liquid.viscosity = Some(mu);
@@ -116,6 +120,7 @@ pub fn wet_simulation_of(dry: &AgglomerateFile, scene: &Scene) -> Result<Simulat
     let mut sim = Simulation::new(config, particles)?;
     sim.set_liquid_content(liquid_content)?;
     sim.set_viscous_integration(w.viscous_integration);
+    sim.set_cg_tolerance(w.cg_tolerance)?;
     let dt = match w.time_step {
         Some(dt) => check("--time-step", dt, "(0, inf) s", |x| x > 0.0)?,
         None => w.step_fraction * sim.stable_time_step_estimate(),

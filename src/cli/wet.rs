@@ -39,10 +39,15 @@ pub struct Args {
     pub viscosity: Option<f64>,
     /// Time integration of the viscous damping while wetting (see `capdem impact --help`):
     /// the implicit ones take the Hertz-limited step instead of the viscous one. Measured at
-    /// 4000 particles (paper/performance.md): not faster to rest than explicit, which stays
-    /// the default.
+    /// 4000 particles (paper/performance.md §2, §14): at that step (41 ns) and at 10 ns a
+    /// particle on a single bond kept rolling and the wetting did not come to rest within
+    /// 1 ms; at 5 and 3 ns it did. Give --time-step 5e-9 or less. Explicit stays the default.
     #[arg(long, value_parser = crate::cli::impact::parse_integration)]
     pub viscous_integration: Option<crate::engine::ViscousIntegration>,
+    /// Relative residual of the conjugate gradients of implicit_global_iterative, (0, 1e-2]
+    /// (default the scene's, 1e-10).
+    #[arg(long)]
+    pub cg_tolerance: Option<f64>,
     /// Cap on simulated time [s] (default the scene's: 5e-3).
     #[arg(long)]
     pub max_time: Option<f64>,
@@ -70,6 +75,10 @@ impl Args {
         if let Some(v) = self.viscous_integration {
             w.viscous_integration = v;
             given.push(format!("--viscous-integration {}", v.name()));
+        }
+        if let Some(t) = self.cg_tolerance {
+            w.cg_tolerance = t;
+            given.push(format!("--cg-tolerance {t}"));
         }
         if let Some(t) = self.max_time {
             w.max_time = t;

@@ -361,6 +361,8 @@ pub struct WettingSpec {
     pub time_step: Option<f64>,
     /// Time integration of the viscous damping.
     pub viscous_integration: ViscousIntegration,
+    /// Relative residual of the conjugate gradients (`implicit_global_iterative`) [-].
+    pub cg_tolerance: f64,
     /// Cap on simulated time \[s\].
     pub max_time: f64,
     /// When the wetted agglomerate counts as at rest.
@@ -374,6 +376,7 @@ impl Default for WettingSpec {
             step_fraction: protocol::WET_STEP_FRACTION,
             time_step: None,
             viscous_integration: ViscousIntegration::Explicit,
+            cg_tolerance: crate::engine::viscous::CG_TOLERANCE,
             max_time: 5e-3,
             rest: RestCriterion::default(),
         }
@@ -1010,6 +1013,9 @@ impl Scene {
                 x > 0.0 && x <= 1e-6
             })?;
         }
+        check("wetting.cg_tolerance", w.cg_tolerance, "(0, 1e-2]", |x| {
+            x > 0.0 && x <= 1e-2
+        })?;
         check("wetting.max_time", w.max_time, "(0, 1] s", |x| {
             x > 0.0 && x <= 1.0
         })?;

@@ -402,6 +402,12 @@ pub const FIELDS: &[FieldDoc] = &[
         "time integration of the viscous damping",
         CHOICE,
     ),
+    f(
+        "wetting.cg_tolerance",
+        "-",
+        "relative residual of the conjugate gradients",
+        CHOICE,
+    ),
     f("wetting.max_time", "s", "cap on simulated time", CHOICE),
     f(
         "wetting.rest.max_speed",

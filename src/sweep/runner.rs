@@ -8,7 +8,7 @@
 
 use super::{AgglomerateKey, SweepCase, SweepPlan};
 use crate::agglomerate::formation::{AgglomerateFile, form_scene};
-use crate::agglomerate::wet::{WetSettings, wet};
+use crate::agglomerate::wet::{WET_MAX_STEPS, wet_scene};
 use crate::impact::run::{Impact, SERIES_FILE, scene_of, write_scene};
 use crate::io::atomic::write_atomic;
 use crate::io::checkpoint;
@@ -103,7 +103,13 @@ pub fn agglomerate(
                 "wetting the {source} at liquid content {}",
                 key.liquid_content
             );
-            wet(&dry, &WetSettings::new(key.liquid_content), |_, _| {})?
+            // The dry file's scene (the plan's) with the plan scene's `[wetting]`: its
+            // integration, step and rest criterion (the thesis scene's are `capdem wet`'s
+            // defaults).
+            let mut scene = dry.scene()?;
+            scene.wetting = plan_scene(plan)?.wetting;
+            scene.wetting.liquid_content = Some(key.liquid_content);
+            wet_scene(&dry, &scene, WET_MAX_STEPS, |_, _| {})?
         }
     };
     checkpoint::save(&path, &agg)?;
