@@ -362,11 +362,18 @@ pub struct WettingSpec {
     /// Time integration of the viscous damping.
     pub viscous_integration: ViscousIntegration,
     /// Relative residual of the conjugate gradients (`implicit_global_iterative`) [-].
+    /// Not written at its default, so that scenes written before it existed keep their text
+    /// (and digest).
+    #[serde(skip_serializing_if = "is_default_cg_tolerance")]
     pub cg_tolerance: f64,
     /// Cap on simulated time \[s\].
     pub max_time: f64,
     /// When the wetted agglomerate counts as at rest.
     pub rest: RestCriterion,
+}
+
+fn is_default_cg_tolerance(t: &f64) -> bool {
+    *t == crate::engine::viscous::CG_TOLERANCE
 }
 
 impl Default for WettingSpec {

@@ -405,7 +405,7 @@ pub const FIELDS: &[FieldDoc] = &[
     f(
         "wetting.cg_tolerance",
         "-",
-        "relative residual of the conjugate gradients",
+        "relative residual of the conjugate gradients (unset: the engine's 1e-10)",
         CHOICE,
     ),
     f("wetting.max_time", "s", "cap on simulated time", CHOICE),
@@ -697,6 +697,7 @@ mod tests {
         s.formation.time_step = Some(1e-9);
         s.wetting.liquid_content = Some(1e-3);
         s.wetting.time_step = Some(1e-9);
+        s.wetting.cg_tolerance = 1e-4;
         s.impact.velocity = Some(2.0);
         s.impact.time_step = Some(1e-9);
         s.impact.max_time = Some(1e-4);
