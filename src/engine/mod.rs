@@ -285,6 +285,35 @@ impl Simulation {
     pub fn cg_tolerance(&self) -> f64 {
         self.cg_tolerance
     }
+    /// The conjugate gradients' memory between steps (see `ImplicitSolver::memory`): part
+    /// of the state a resumed implicit run needs, beside [`Self::state`].
+    pub fn cg_memory(&self) -> &[Vec3] {
+        self.implicit.memory()
+    }
+
+    /// Restores [`Self::cg_memory`] (from a checkpoint). Refused unless empty or one vector
+    /// a particle.
+    pub fn set_cg_memory(&mut self, memory: &[Vec3]) -> Result<(), InputError> {
+        if !memory.is_empty() && memory.len() != self.particles.len() {
+            return Err(InputError::Malformed {
+                field: "checkpoint cg_memory".into(),
+                message: format!(
+                    "holds {} vectors for {} particles (expected 0 or one a particle)",
+                    memory.len(),
+                    self.particles.len()
+                ),
+            });
+        }
+        if memory.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+            return Err(InputError::Malformed {
+                field: "checkpoint cg_memory".into(),
+                message: "holds a non-finite vector".into(),
+            });
+        }
+        self.implicit.set_memory(memory);
+        Ok(())
+    }
+
     /// Conjugate-gradient iterations and solves so far.
     pub fn cg_iterations(&self) -> (u64, u64) {
         (self.implicit.iterations, self.implicit.solves)

@@ -33,7 +33,8 @@
 //!   H_min, explicit limit ≈ 57× the normal one) stays explicit.
 //! - [`ViscousIntegration::ImplicitGlobalIterative`]: the same backward-Euler system solved
 //!   matrix-free by conjugate gradients with a 3×3 block-Jacobi preconditioner (each body's
-//!   m I + dt Σ c n nᵀ), from the explicit update dt F/m, to a relative residual of 10⁻¹⁰.
+//!   m I + dt Σ c n nᵀ), from the best combination of the last two solves' velocity
+//!   changes (the explicit update dt F/m at first), to a relative residual of 10⁻¹⁰.
 //!   The system is SPD; its condition number grows with c dt/m, not with the network's
 //!   fill-in, so at 4000 particles it costs a few dozen contact sweeps a step where the
 //!   Cholesky factorisation costs ~30 explicit steps (paper/performance.md). Loops run in
@@ -267,6 +268,19 @@ impl ImplicitSolver {
         true
     }
 
+    /// The conjugate gradients' memory between steps: g₁ of the last solve by particle
+    /// (empty before the first), which the next solve's start combines. A checkpoint keeps
+    /// it, so that a resumed run takes the same steps.
+    pub fn memory(&self) -> &[Vec3] {
+        &self.cg.older
+    }
+
+    /// Restores [`Self::memory`].
+    pub fn set_memory(&mut self, memory: &[Vec3]) {
+        self.cg.older.clear();
+        self.cg.older.extend_from_slice(memory);
+    }
+
     /// Numbers the particles touched by a damper, in first-touch order.
     fn index_members(&mut self, n: usize, dampers: &[Damper]) {
         self.local.clear();
@@ -283,9 +297,10 @@ impl ImplicitSolver {
     }
 
     /// As [`Self::apply`], solved by block-Jacobi preconditioned conjugate gradients to
-    /// ‖r‖ ≤ `tolerance` ‖dt F‖ ([`CG_TOLERANCE`] by default), starting from Δv = dt G/m with
-    /// G = `guess` (the previous step's forces, whose members hold m Δv/dt of the last
-    /// solve; dt F/m where it is empty). Returns false (forces untouched) without
+    /// ‖r‖ ≤ `tolerance` ‖dt F‖ ([`CG_TOLERANCE`] by default), starting from the best
+    /// combination (least error in the A-norm) of g₁ = dt G/m, G = `guess` (the previous
+    /// step's forces, whose members hold m Δv/dt of the last solve; dt F/m where it is
+    /// empty), and g₂, the g₁ of the solve before. Returns false (forces untouched) without
     /// convergence in [`CG_MAX_ITERATIONS`] or on a non-SPD block.
     pub fn apply_iterative(
         &mut self,
@@ -340,6 +355,9 @@ impl ImplicitSolver {
             r,
             z,
             p,
+            older,
+            older_local,
+            a_older,
         } = cg;
         // The dampers by local index, with s = dt c: the product streams through this.
         links.clear();
@@ -379,7 +397,44 @@ impl ImplicitSolver {
             }
         }));
         ax.resize(n, Vec3::zeros());
-        multiply_links(member_mass, links, x, ax);
+        let g1_a_g1 = multiply_links(member_mass, links, x, ax);
+        // The start x = α g₁ + β g₂ that minimises the A-norm error over span{g₁, g₂}
+        // (Galerkin: the 2×2 system of the Gram matrix gᵢᵀA gⱼ against gᵢᵀb), so it is never
+        // worse than g₁ alone or than zero. Late in an impact, near rest, Δv alternates from
+        // step to step and g₁ alone left ‖r₀‖ ≈ 2‖b‖: 18 iterations a solve against 12–13
+        // from this start (paper/performance.md §14). It costs one product more.
+        older.resize(force.len(), Vec3::zeros());
+        older_local.clear();
+        older_local.extend(self.members.iter().map(|&q| older[q as usize]));
+        older.iter_mut().for_each(|g| *g = Vec3::zeros());
+        for (l, &q) in self.members.iter().enumerate() {
+            older[q as usize] = x[l];
+        }
+        a_older.resize(n, Vec3::zeros());
+        let g2_a_g2 = multiply_links(member_mass, links, older_local, a_older);
+        let g1_a_g2: f64 = x.iter().zip(&*a_older).map(|(g, a)| g.dot(a)).sum();
+        let g1_b: f64 = x.iter().zip(&*b).map(|(g, b)| g.dot(b)).sum();
+        let g2_b: f64 = older_local.iter().zip(&*b).map(|(g, b)| g.dot(b)).sum();
+        let det = g1_a_g1 * g2_a_g2 - g1_a_g2 * g1_a_g2;
+        // One vector when g₂ is (nearly) zero or parallel to g₁.
+        let (alpha, beta) = if det > 1e-12 * g1_a_g1 * g2_a_g2 {
+            (
+                (g1_b * g2_a_g2 - g2_b * g1_a_g2) / det,
+                (g1_a_g1 * g2_b - g1_a_g2 * g1_b) / det,
+            )
+        } else if g1_a_g1 > 0.0 {
+            (g1_b / g1_a_g1, 0.0)
+        } else {
+            (0.0, 0.0)
+        };
+        for ((x, ax), (g2, a_g2)) in x
+            .iter_mut()
+            .zip(ax.iter_mut())
+            .zip(older_local.iter().zip(&*a_older))
+        {
+            *x = alpha * *x + beta * g2;
+            *ax = alpha * *ax + beta * a_g2;
+        }
         r.clear();
         r.extend((0..n).map(|l| b[l] - ax[l]));
         z.clear();
@@ -605,6 +660,11 @@ struct CgBuffers {
     r: Vec<Vec3>,
     z: Vec<Vec3>,
     p: Vec<Vec3>,
+    /// g₁ of the last solve, by particle (zero where it had none): the next solve's g₂.
+    older: Vec<Vec3>,
+    /// `older` by member, and its product with the matrix.
+    older_local: Vec<Vec3>,
+    a_older: Vec<Vec3>,
 }
 
 /// Checks a conjugate-gradient tolerance given as `field`: (0, 1e-2].
@@ -802,5 +862,43 @@ mod tests {
         }
         // 9 unknowns: CG is exact in at most 9 iterations (3 blocks: fewer).
         assert!(cg.iterations <= 9, "{}", cg.iterations);
+    }
+
+    /// The start combines the last two solves: for forces F_n = cos(nθ) F_a + sin(nθ) F_b
+    /// the solutions obey Δv_n = 2 cos θ Δv_{n−1} − Δv_{n−2}, so from the third solve on the
+    /// start is the solution (to rounding) and no iteration is needed, where the last
+    /// solve's Δv alone (the start before §14 of paper/performance.md) needs some. Each
+    /// solve still matches the Cholesky one.
+    #[test]
+    fn start_from_the_last_two_solves() {
+        let (mass, dampers, force_a, dt) = chain();
+        let force_b = [
+            Vec3::new(0.4, -1.0, 0.3),
+            Vec3::new(-0.2, 0.5, 1.1),
+            Vec3::new(0.9, 0.1, -0.6),
+        ];
+        let theta: f64 = 0.7;
+        let mut cg = ImplicitSolver::default();
+        let mut exact = ImplicitSolver::default();
+        let mut previous: Vec<Vec3> = Vec::new();
+        for n in 0..8 {
+            let (c, s) = ((n as f64 * theta).cos(), (n as f64 * theta).sin());
+            let forces: Vec<Vec3> = (0..3).map(|p| c * force_a[p] + s * force_b[p]).collect();
+            let mut force = forces.clone();
+            let before = cg.iterations;
+            assert!(cg.apply_iterative(&mut force, &mass, &dampers, dt, &previous, 1e-10));
+            let iterations = cg.iterations - before;
+            if n >= 2 {
+                assert_eq!(iterations, 0, "solve {n}");
+            }
+            let mut reference = forces;
+            assert!(exact.apply(&mut reference, &mass, &dampers, dt));
+            for p in 0..3 {
+                // κ ~1e2 and a 1e-10 residual: within 1e-8 of O(1) forces.
+                assert!((force[p] - reference[p]).norm() <= 1e-8, "{n} {p}");
+            }
+            previous = force.to_vec();
+        }
+        assert_eq!(cg.memory().len(), 3);
     }
 }

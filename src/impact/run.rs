@@ -39,7 +39,8 @@ use std::path::{Path, PathBuf};
 /// 1004: the energy guard's record, a forced time step and the completion marker.
 /// 1005: the resolved scene and the run's provenance.
 /// 1006: the fragmented share in each sample and the stopping rule's fragment tolerance.
-pub const IMPACT_CHECKPOINT_VERSION: u32 = 1006;
+/// 1007: the conjugate gradients' memory between steps.
+pub const IMPACT_CHECKPOINT_VERSION: u32 = 1007;
 
 pub use crate::scene::protocol::IMPACT_STEPS_PER_CONTACT;
 
@@ -167,6 +168,9 @@ pub struct ImpactCheckpoint {
     /// The completion marker: set, with the summary as written, in the checkpoint saved
     /// before summary.json. A resumed finished run rewrites that summary and simulates nothing.
     pub finished: Option<FinishedRun>,
+    /// The conjugate gradients' memory between steps ([`Simulation::cg_memory`]; empty
+    /// without the implicit iterative treatment) \[m/s\].
+    pub cg_memory: Vec<crate::state::Vec3>,
 }
 
 /// What a run was made from, so that it can be rerun from its output folder:
@@ -454,6 +458,7 @@ impl Impact {
             max_energy_gain: 0.0,
             forced_time_step: None,
             finished: None,
+            cg_memory: Vec::new(),
         };
         let mut impact = Impact { analysis, sim, ck };
         // After the first force evaluation, as `capdem impact --cg-tolerance` always did.
@@ -469,6 +474,7 @@ impl Impact {
         let mut sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
         sim.restore_viscous_integration(ck.settings.viscous_integration);
         sim.set_cg_tolerance(ck.settings.cg_tolerance)?;
+        sim.set_cg_memory(&ck.cg_memory)?;
         Ok(Impact {
             analysis: AnalysisSettings::for_materials(ck.kind, &ck.config.materials),
             sim,
@@ -732,6 +738,8 @@ impl Impact {
     /// Saves the checkpoint (atomically).
     pub fn save_checkpoint(&mut self, path: &Path) -> Result<(), checkpoint::CheckpointError> {
         self.ck.state = self.sim.state();
+        self.ck.cg_memory.clear();
+        self.ck.cg_memory.extend_from_slice(self.sim.cg_memory());
         checkpoint::save(path, &self.ck)
     }
 
