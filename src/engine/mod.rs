@@ -291,27 +291,10 @@ impl Simulation {
         self.implicit.memory()
     }
 
-    /// Restores [`Self::cg_memory`] (from a checkpoint). Refused unless empty or one vector
-    /// a particle.
-    pub fn set_cg_memory(&mut self, memory: &[Vec3]) -> Result<(), InputError> {
-        if !memory.is_empty() && memory.len() != self.particles.len() {
-            return Err(InputError::Malformed {
-                field: "checkpoint cg_memory".into(),
-                message: format!(
-                    "holds {} vectors for {} particles (expected 0 or one a particle)",
-                    memory.len(),
-                    self.particles.len()
-                ),
-            });
-        }
-        if memory.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
-            return Err(InputError::Malformed {
-                field: "checkpoint cg_memory".into(),
-                message: "holds a non-finite vector".into(),
-            });
-        }
+    /// Restores [`Self::cg_memory`] (from a checkpoint, which `impact::run`'s
+    /// `validate_checkpoint` has checked: empty or one finite vector a particle).
+    pub fn set_cg_memory(&mut self, memory: &[Vec3]) {
         self.implicit.set_memory(memory);
-        Ok(())
     }
 
     /// Conjugate-gradient iterations and solves so far.

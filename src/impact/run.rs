@@ -474,7 +474,7 @@ impl Impact {
         let mut sim = Simulation::restore(ck.config.clone(), ck.state.clone())?;
         sim.restore_viscous_integration(ck.settings.viscous_integration);
         sim.set_cg_tolerance(ck.settings.cg_tolerance)?;
-        sim.set_cg_memory(&ck.cg_memory)?;
+        sim.set_cg_memory(&ck.cg_memory);
         Ok(Impact {
             analysis: AnalysisSettings::for_materials(ck.kind, &ck.config.materials),
             sim,
@@ -939,6 +939,22 @@ pub fn validate_checkpoint(ck: &ImpactCheckpoint) -> Result<(), InputError> {
                 |_| true,
             )?;
         }
+    }
+    let memory = &ck.cg_memory;
+    if !memory.is_empty() && memory.len() != n {
+        return Err(InputError::Malformed {
+            field: "checkpoint.cg_memory".into(),
+            message: format!(
+                "holds {} vectors for {n} particles (expected none or one a particle)",
+                memory.len()
+            ),
+        });
+    }
+    if memory.iter().flatten().any(|c| !c.is_finite()) {
+        return Err(InputError::Malformed {
+            field: "checkpoint.cg_memory".into(),
+            message: "holds a non-finite vector".into(),
+        });
     }
     Ok(())
 }
