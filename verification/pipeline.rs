@@ -230,8 +230,13 @@ fn assert_resume_is_bit_identical(
     // A solver memory of the wrong length is refused, naming the field.
     let mut short = back.clone();
     short.cg_memory = vec![capdem::state::Vec3::zeros()];
-    let refused = Impact::resume(short).err().expect("a one-vector memory is refused");
-    assert!(refused.to_string().contains("checkpoint.cg_memory"), "{refused}");
+    let refused = Impact::resume(short)
+        .err()
+        .expect("a one-vector memory is refused");
+    assert!(
+        refused.to_string().contains("checkpoint.cg_memory"),
+        "{refused}"
+    );
     let mut resumed = Impact::resume(back).unwrap();
     assert_eq!(resumed.sim.viscous_integration(), integration);
     assert_eq!(resumed.sim.cg_tolerance(), straight.sim.cg_tolerance());
