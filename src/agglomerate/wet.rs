@@ -53,14 +53,15 @@ pub const WET_MAX_STEPS: f64 = 1e8;
 impl WetSettings {
     /// The defaults (the scene's `[wetting]`) at liquid content α_s.
     pub fn new(liquid_content: f64) -> Self {
+        let w = crate::scene::WettingSpec::default();
         WetSettings {
             liquid_content,
-            time_step: None,
-            rest: RestCriterion::default(),
-            max_time: 5e-3,
+            time_step: w.time_step,
+            rest: w.rest,
+            max_time: w.max_time,
             viscosity: None,
-            viscous_integration: ViscousIntegration::Explicit,
-            cg_tolerance: crate::engine::viscous::CG_TOLERANCE,
+            viscous_integration: w.viscous_integration,
+            cg_tolerance: w.cg_tolerance,
             max_steps: WET_MAX_STEPS,
         }
     }

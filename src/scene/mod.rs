@@ -1020,9 +1020,7 @@ impl Scene {
                 x > 0.0 && x <= 1e-6
             })?;
         }
-        check("wetting.cg_tolerance", w.cg_tolerance, "(0, 1e-2]", |x| {
-            x > 0.0 && x <= 1e-2
-        })?;
+        crate::engine::viscous::check_cg_tolerance("wetting.cg_tolerance", w.cg_tolerance)?;
         check("wetting.max_time", w.max_time, "(0, 1] s", |x| {
             x > 0.0 && x <= 1.0
         })?;
